@@ -1,0 +1,33 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>attitude_sim</name>
+  <version>0.1.0</version>
+  <description>
+    Rigid-body spacecraft attitude plant for ROS 2: integrates Euler's equations with the full
+    inertia tensor and quaternion kinematics, takes torque commands and publishes the attitude as
+    a quaternion, 3-2-1 Euler angles and body rates; plus a companion node and a command-line
+    tool that convert between quaternions, direction cosine matrices, the 12 Euler-angle
+    sequences, eigen-axis/angle and Euler parameters.
+  </description>
+  <maintainer email="maintainers@attitude-sim.dev">attitude_sim maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,35 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""ament_python build of attitude_sim; console scripts land in lib/attitude_sim for ros2 run."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'attitude_sim'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/config', glob('config/*.yaml')),
+        ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='attitude_sim maintainers',
+    maintainer_email='maintainers@attitude-sim.dev',
+    description='Rigid-body spacecraft attitude plant and attitude conversions for ROS 2.',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'attitude_node = attitude_sim.attitude_node:main',
+            'conversion_node = attitude_sim.conversion_node:main',
+            'attitude_convert = attitude_sim.convert_cli:main',
+        ],
+    },
+)
