@@ -18,13 +18,13 @@ run: setup
 		--ros-args --params-file "$$ATTITUDE_SIM_ROOT/install/attitude_sim/share/attitude_sim/config/attitude_sim.yaml"
 
 test: setup
-	@$(ENV) python -m pytest $(PYTEST_ARGS)
+	@$(ENV) pytest $(PYTEST_ARGS)
 
 bench: setup
 	@$(ENV) python -m bench
 
 lint: setup
-	@$(ENV) python -m pytest -q test/test_flake8.py test/test_pep257.py test/test_copyright.py
+	@$(ENV) pytest -q test/test_flake8.py test/test_pep257.py test/test_copyright.py
 
 clean:
 	rm -rf build install log .venv bench/.site .pytest_cache

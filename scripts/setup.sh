@@ -72,17 +72,21 @@ make_venv() {
   # colcon must not crawl into the venv's share/*/package.xml from a parent workspace.
   touch "$VENV/COLCON_IGNORE"
   venv_requirements > "$VENV/requirements.txt"
+  # This machine's pip.conf names local indexes that may be absent: drop that noise only.
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
-    -r "$VENV/requirements.txt"
+    -r "$VENV/requirements.txt" 2> >(grep -v '^WARNING: Location .* is ignored' >&2)
   printf '%s' "$wanted" > "$stamp"
   say "installed $(grep -c -v -E '^\s*(#|$)' "$VENV/requirements.txt") pinned packages"
 }
 
 # Everything colcon installs from; a change in any of them means a rebuild.
 package_sources_hash() {
-  find attitude_sim config launch resource package.xml setup.py setup.cfg -type f \
-    -not -path '*/__pycache__/*' -not -name '*.pyc' 2>/dev/null | LC_ALL=C sort |
-    xargs sha256sum | sha256sum | cut -d' ' -f1
+  local path existing=()
+  for path in attitude_sim config launch resource package.xml setup.py setup.cfg; do
+    [ -e "$path" ] && existing+=("$path")
+  done
+  find "${existing[@]}" -type f -not -path '*/__pycache__/*' -not -name '*.pyc' |
+    LC_ALL=C sort | xargs sha256sum | sha256sum | cut -d' ' -f1
 }
 
 build_package() {
