@@ -30,6 +30,10 @@ setup(
             'attitude_node = attitude_sim.attitude_node:main',
             'conversion_node = attitude_sim.conversion_node:main',
             'attitude_convert = attitude_sim.convert_cli:main',
+            'slew_controller = attitude_sim.slew_controller:main',
+            'attitude_record = attitude_sim.recorder:main',
+            'attitude_plot = attitude_sim.plot:main',
+            'attitude_demo = attitude_sim.demo:main',
         ],
     },
 )

@@ -1,0 +1,46 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""Small translations between ROS messages and plain Python values, shared by the nodes."""
+
+import math
+
+from builtin_interfaces.msg import Time
+
+NANOSECONDS_PER_SECOND = 1_000_000_000
+
+
+def stamp_from_nanoseconds(nanoseconds, stamp=None):
+    """Fill (or make) a ``builtin_interfaces/Time`` holding exactly ``nanoseconds``."""
+    stamp = Time() if stamp is None else stamp
+    stamp.sec, stamp.nanosec = divmod(int(nanoseconds), NANOSECONDS_PER_SECOND)
+    return stamp
+
+
+def nanoseconds_from_stamp(stamp):
+    """Return a ``builtin_interfaces/Time`` as integer nanoseconds."""
+    return stamp.sec * NANOSECONDS_PER_SECOND + stamp.nanosec
+
+
+def vector3_values(vector):
+    """Return a ``geometry_msgs/Vector3`` as a tuple ``(x, y, z)``."""
+    return (vector.x, vector.y, vector.z)
+
+
+def set_vector3(vector, values):
+    """Write three floats into a ``geometry_msgs/Vector3``."""
+    vector.x, vector.y, vector.z = (float(v) for v in values)
+
+
+def quaternion_values(quaternion):
+    """Return a ``geometry_msgs/Quaternion`` as ``(x, y, z, w)``."""
+    return (quaternion.x, quaternion.y, quaternion.z, quaternion.w)
+
+
+def set_quaternion(quaternion, values):
+    """Write ``(x, y, z, w)`` into a ``geometry_msgs/Quaternion``."""
+    quaternion.x, quaternion.y, quaternion.z, quaternion.w = (float(v) for v in values)
+
+
+def all_finite(values):
+    """True when every value is a finite float."""
+    return all(math.isfinite(v) for v in values)

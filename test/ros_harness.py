@@ -1,0 +1,99 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""Helpers for tests that drive nodes with rclpy: private contexts, collectors, subprocesses.
+
+Every test gets its own ``rclpy`` context (so nodes never leak between tests) and waits with a
+deadline, never a retry loop. Subprocesses inherit ROS_DOMAIN_ID and
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST from ``conftest.py``.
+"""
+
+import collections
+import contextlib
+import os
+from pathlib import Path
+import signal
+import subprocess
+import time
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+ROOT = Path(__file__).resolve().parents[1]
+EXECUTABLES = ROOT / 'install' / 'attitude_sim' / 'lib' / 'attitude_sim'
+RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+
+
+@contextlib.contextmanager
+def ros_context():
+    """Yield ``(context, executor)``; everything created in it is torn down afterwards."""
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    try:
+        yield context, executor
+    finally:
+        executor.shutdown()
+        for node in list(executor.get_nodes()):
+            executor.remove_node(node)
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def spin_until(executor, predicate, timeout_s, what='condition'):
+    """Spin until ``predicate()`` is true; fail the test after ``timeout_s`` seconds."""
+    deadline = time.monotonic() + timeout_s
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise AssertionError(f'timed out after {timeout_s} s waiting for {what}')
+        executor.spin_once(timeout_sec=0.01)
+
+
+def spin_for(executor, seconds):
+    """Spin for ``seconds`` of wall time."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.01)
+
+
+class Collector:
+    """Subscribes a node to topics and keeps every message received, per topic."""
+
+    def __init__(self, node, topics):
+        self.messages = collections.defaultdict(list)
+        for topic, message_type in topics.items():
+            node.create_subscription(message_type, topic, self._keeper(topic), RELIABLE)
+
+    def _keeper(self, topic):
+        return self.messages[topic].append
+
+    def count(self, topic):
+        """Messages received on ``topic`` so far."""
+        return len(self.messages[topic])
+
+
+def stamp_ns(message):
+    """A stamped message's header stamp as integer nanoseconds."""
+    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+
+
+def start_executable(name, *ros_args, env=None):
+    """Start an installed executable (as ``ros2 run attitude_sim <name>`` would)."""
+    command = [str(EXECUTABLES / name)]
+    if ros_args:
+        command += ['--ros-args', *ros_args]
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, **(env or {})})
+
+
+def stop(process, sig=signal.SIGINT, timeout_s=10):
+    """Signal ``process`` and return ``(returncode, stdout, stderr)``."""
+    if process.poll() is None:
+        process.send_signal(sig)
+    try:
+        out, err = process.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        out, err = process.communicate()
+        raise AssertionError(f'process did not stop on {sig!r}: {err}')
+    return process.returncode, out, err

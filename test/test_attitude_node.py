@@ -1,0 +1,211 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""attitude_node in-process: outputs, torque semantics, services, bad input, parameters."""
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import numpy as np
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+from ros_harness import Collector, ros_context, spin_for, spin_until, stamp_ns
+from rosgraph_msgs.msg import Clock
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import Imu
+from std_srvs.srv import SetBool, Trigger
+
+from attitude_sim.attitude_node import AttitudeNode
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+
+MOMENTS = [4.0, 7.0, 9.0]
+RATES = [0.3, 0.02, -0.2]
+TOPICS = {'attitude/quaternion': QuaternionStamped, 'attitude/euler': Vector3Stamped,
+          'attitude/body_rates': Vector3Stamped, 'attitude/imu': Imu,
+          'attitude/angular_momentum': Vector3Stamped, '/diagnostics': DiagnosticArray,
+          '/clock': Clock}
+FAST = {'real_time_factor': 0.0, 'publish_clock': True}
+
+
+def plant(context, **parameters):
+    settings = {'inertia': MOMENTS, 'initial_body_rates': RATES, 'integration_step': 0.001,
+                'integrator': 'rk4', 'publish_rate': 100.0}
+    settings.update(parameters)
+    return AttitudeNode(context=context, parameter_overrides=[
+        Parameter(name, value=value) for name, value in settings.items()])
+
+
+def rig(context, executor, **parameters):
+    node = plant(context, **parameters)
+    probe = rclpy_node(context)
+    collector = Collector(probe, TOPICS)
+    executor.add_node(node)
+    executor.add_node(probe)
+    return node, probe, collector
+
+
+def rclpy_node(context, name='probe'):
+    return rclpy.create_node(name, context=context)
+
+
+def vector(message):
+    return np.array([message.vector.x, message.vector.y, message.vector.z])
+
+
+def test_torque_free_outputs_agree_with_each_other_and_with_the_pure_simulator():
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, **FAST)
+        spin_until(executor, lambda: got.count('attitude/imu') >= 300, 30, '300 samples')
+        executor.remove_node(node)
+        node.destroy_node()
+    n = min(got.count(t) for t in TOPICS if t != '/diagnostics')
+    stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion'][:n]]
+    assert stamps == [k * 10_000_000 for k in range(n)]
+    for topic in ('attitude/euler', 'attitude/body_rates', 'attitude/imu',
+                  'attitude/angular_momentum'):
+        assert [stamp_ns(m) for m in got.messages[topic][:n]] == stamps, topic
+    assert [m.clock.sec * 10**9 + m.clock.nanosec for m in got.messages['/clock'][:n]] == stamps
+
+    reference = AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
+        initial_body_rates=tuple(RATES), integration_step_ns=1_000_000, integrator='rk4',
+        publish_rate=100.0)).advance(stamps[-1])
+    momentum0 = vector(got.messages['attitude/angular_momentum'][0])
+    for k in range(n):
+        q_msg = got.messages['attitude/quaternion'][k].quaternion
+        q = (q_msg.x, q_msg.y, q_msg.z, q_msg.w)
+        assert q == reference[k].quaternion  # same code path: bit for bit
+        rates = vector(got.messages['attitude/body_rates'][k])
+        assert tuple(rates) == reference[k].body_rates
+        imu = got.messages['attitude/imu'][k]
+        assert (imu.orientation.x, imu.orientation.y, imu.orientation.z,
+                imu.orientation.w) == q
+        assert (imu.angular_velocity.x, imu.angular_velocity.y,
+                imu.angular_velocity.z) == tuple(rates)
+        # Euler angles vs an independent oracle: x = roll, y = pitch, z = yaw.
+        yaw, pitch, roll = Rotation.from_quat(q).as_euler('ZYX')
+        assert np.allclose(vector(got.messages['attitude/euler'][k]), [roll, pitch, yaw],
+                           atol=1e-12)
+        # H_I = R(q) I w: constant to the integrator's accuracy.
+        momentum = vector(got.messages['attitude/angular_momentum'][k])
+        assert np.allclose(momentum, Rotation.from_quat(q).apply(np.multiply(MOMENTS, rates)),
+                           atol=1e-14)
+        assert np.linalg.norm(momentum - momentum0) < 1e-12
+    energies = [float(dict((v.key, v.value) for v in m.status[0].values)['kinetic_energy_J'])
+                for m in got.messages['/diagnostics']]
+    assert len(energies) >= 3 and np.ptp(energies) < 1e-13
+    imu = got.messages['attitude/imu'][0]
+    assert imu.header.frame_id == 'body' and imu.linear_acceleration_covariance[0] == -1.0
+    assert got.messages['attitude/quaternion'][0].header.frame_id == 'world'
+
+
+def publish_torque(probe, values, frame=''):
+    publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
+    message = Vector3Stamped()
+    message.header.frame_id = frame
+    message.vector.x, message.vector.y, message.vector.z = values
+    return publisher, message
+
+
+def test_torque_step_about_a_principal_axis_from_rest_gives_m_t_over_i():
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, initial_body_rates=[0.0, 0.0, 0.0],
+                               real_time_factor=5.0)
+        publisher, message = publish_torque(probe, (0.0, 0.7, 0.0))
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        publisher.publish(message)
+        spin_until(executor, lambda: got.count('attitude/body_rates') > 0 and
+                   vector(got.messages['attitude/body_rates'][-1])[1] > 0.05, 20, 'spin-up')
+    rates = [(stamp_ns(m) * 1e-9, vector(m)) for m in got.messages['attitude/body_rates']]
+    moving = [(t, w) for t, w in rates if w[1] > 0]
+    # Slope between any two samples under torque is exactly M / I_y.
+    (t0, w0), (t1, w1) = moving[1], moving[-1]
+    assert (w1[1] - w0[1]) / (t1 - t0) == pytest.approx(0.7 / 7.0, rel=1e-9)
+    assert np.all(w1[[0, 2]] == 0.0)
+
+
+def test_inertial_torque_acts_as_its_body_frame_rotation():
+    # Body yawed +90 deg: inertial x is body -y, so an inertial-x torque spins about body -y.
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, initial_body_rates=[0.0, 0.0, 0.0],
+                               initial_euler_321=[0.0, 0.0, math.pi / 2], real_time_factor=5.0)
+        publisher, message = publish_torque(probe, (0.7, 0.0, 0.0), frame='world')
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        publisher.publish(message)
+        spin_until(executor, lambda: got.count('attitude/body_rates') > 0 and
+                   abs(vector(got.messages['attitude/body_rates'][-1])[1]) > 0.05, 20, 'spin')
+    w = vector(got.messages['attitude/body_rates'][-1])
+    assert w[1] < 0 and abs(w[0]) < 1e-12 * abs(w[1]) and abs(w[2]) < 1e-12 * abs(w[1])
+
+
+def call(executor, node, service_type, name, request):
+    client = node.create_client(service_type, name)
+    assert client.wait_for_service(timeout_sec=10), name
+    future = client.call_async(request)
+    spin_until(executor, future.done, 10, name)
+    return future.result()
+
+
+def test_pause_stops_publishing_and_reset_republishes_the_initial_state():
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, **FAST)
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 50, 20, 'samples')
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=True)).success
+        spin_for(executor, 0.2)
+        paused_count = got.count('attitude/quaternion')
+        spin_for(executor, 0.5)
+        assert got.count('attitude/quaternion') == paused_count
+        result = call(executor, probe, Trigger, '/attitude_dynamics/reset', Trigger.Request())
+        assert result.success
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=False)).success
+        spin_until(executor, lambda: got.count('attitude/quaternion') > paused_count + 10, 20,
+                   'samples after resume')
+    after = got.messages['attitude/body_rates'][paused_count:]
+    assert stamp_ns(after[0]) == 0
+    assert list(vector(after[0])) == RATES
+    assert [stamp_ns(m) for m in after[:10]] == [k * 10_000_000 for k in range(10)]
+
+
+def test_bad_torque_input_is_dropped_without_touching_the_state():
+    # NaN, inf and unknown frames, flooded: the trajectory must stay the torque-free one.
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, real_time_factor=2.0)
+        publisher, message = publish_torque(probe, (math.nan, 0.0, 0.0))
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        bad = [((math.nan, 0.0, 0.0), ''), ((0.0, math.inf, 0.0), 'body'),
+               ((1.0, 1.0, 1.0), 'moon'), ((-math.inf, 0.0, 1.0), 'world')]
+        for k in range(2000):
+            (message.vector.x, message.vector.y, message.vector.z), frame = bad[k % len(bad)]
+            message.header.frame_id = frame
+            publisher.publish(message)
+            if k % 20 == 0:
+                executor.spin_once(timeout_sec=0)
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 100, 20, 'samples')
+        assert node._rejected_commands > 0
+    reference = AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
+        initial_body_rates=tuple(RATES), integration_step_ns=1_000_000, integrator='rk4',
+        publish_rate=100.0))
+    for message in got.messages['attitude/body_rates']:
+        expected = reference.advance(stamp_ns(message))[-1]
+        assert tuple(vector(message)) == expected.body_rates
+
+
+def test_run_time_parameters_change_and_bad_values_are_refused():
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, **FAST)
+        executor.remove_node(probe)  # only the node's own parameter service is needed here
+        results = node.set_parameters([Parameter('publish_rate', value=20.0)])
+        assert results[0].successful
+        refused = node.set_parameters([Parameter('publish_rate', value=-5.0),
+                                       Parameter('integration_step', value=0.01)])
+        assert not refused[0].successful and "'publish_rate'" in refused[0].reason
+        assert not refused[1].successful  # read-only
+        executor.add_node(probe)
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 20, 20, 'samples')
+    stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
+    assert set(np.diff(stamps[-10:])) == {50_000_000}

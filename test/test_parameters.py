@@ -1,0 +1,86 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""attitude_node parameter validation, without ROS: every refusal names the parameter."""
+
+import math
+
+import pytest
+
+from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS, SPECS,
+                                     validate_value)
+
+
+def defaults(**overrides):
+    values = {spec.name: spec.default for spec in PARAMETERS}
+    values.update(overrides)
+    return {name: validate_value(name, value) for name, value in values.items()}
+
+
+def test_defaults_build_a_valid_config():
+    config, warnings = build_config(defaults())
+    assert config.initial_quaternion == (0.0, 0.0, 0.0, 1.0)
+    assert warnings == []
+    assert config.integration_step_ns == round(SPECS['integration_step'].default * 1e9)
+
+
+@pytest.mark.parametrize('name, value, fragment', [
+    ('inertia', [1.0, 2.0], '3 or 9 values'),
+    ('inertia', [1, 2, 3, 4, 5, 6, 7, 8, 9], 'symmetric'),
+    ('inertia', [1.0, 1.0, 5.0], 'triangle'),
+    ('inertia', [1.0, -2.0, 2.0], 'positive'),
+    ('inertia', [1.0, math.nan, 1.0], 'finite'),
+    ('initial_quaternion', [0.0, 0.0, 0.0, 0.0], 'zero quaternion'),
+    ('initial_quaternion', [0.0, 0.0, 1.0], '4 values'),
+    ('initial_body_rates', 'fast', 'list'),
+    ('integration_step', 0.0, 'below'),
+    ('integration_step', math.inf, 'finite'),
+    ('publish_rate', 0.0, 'below'),
+    ('real_time_factor', -1.0, 'below'),
+    ('max_torque', True, 'number'),
+    ('integrator', 'euler_forward', 'unknown integrator'),
+    ('body_frame_id', '', 'empty'),
+    ('publish_clock', 'yes', 'true or false'),
+])
+def test_bad_values_are_refused_with_the_parameter_named(name, value, fragment):
+    with pytest.raises(ParameterError) as error:
+        validate_value(name, value)
+    assert f"parameter '{name}'" in str(error.value)
+    assert fragment in str(error.value)
+    assert '\n' not in str(error.value)
+
+
+def test_integers_are_accepted_for_doubles():
+    assert validate_value('publish_rate', 100) == 100.0
+    assert validate_value('inertia', [4, 7, 9]) == [4.0, 7.0, 9.0]
+
+
+def test_unknown_names_pass_through():
+    assert validate_value('use_sim_time', True) is True
+
+
+def test_non_unit_quaternion_is_normalised_with_a_warning():
+    config, warnings = build_config(defaults(initial_quaternion=[0.0, 0.0, 2.0, 0.0]))
+    assert config.initial_quaternion == (0.0, 0.0, 1.0, 0.0)
+    assert len(warnings) == 1 and 'normalised' in warnings[0]
+
+
+def test_euler_initial_attitude_is_used_and_must_agree_with_a_quaternion():
+    half = math.sqrt(0.5)
+    config, _ = build_config(defaults(initial_euler_321=[0.0, 0.0, math.pi / 2]))
+    assert config.initial_quaternion == pytest.approx((0.0, 0.0, half, half), abs=1e-15)
+    build_config(defaults(initial_euler_321=[0.0, 0.0, math.pi / 2],
+                          initial_quaternion=[0.0, 0.0, half, half]))
+    with pytest.raises(ParameterError, match='initial_euler_321.*disagrees'):
+        build_config(defaults(initial_euler_321=[0.1, 0.0, 0.0],
+                              initial_quaternion=[0.0, 0.0, 0.0, 1.0]))
+
+
+def test_as_fast_as_possible_requires_publish_clock():
+    with pytest.raises(ParameterError, match="'real_time_factor'.*publish_clock"):
+        build_config(defaults(real_time_factor=0.0))
+    build_config(defaults(real_time_factor=0.0, publish_clock=True))
+
+
+def test_frames_must_differ():
+    with pytest.raises(ParameterError, match='body_frame_id'):
+        build_config(defaults(body_frame_id='world'))

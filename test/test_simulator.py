@@ -1,0 +1,165 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""The pure simulator state machine: time keeping, torque semantics, reset, determinism."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
+
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+
+MOMENTS = (4.0, 7.0, 9.0)
+
+
+def make_simulator(**overrides):
+    settings = dict(inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
+                    initial_body_rates=(0.0, 0.0, 0.0), integration_step_ns=1_000_000,
+                    integrator='rk4', publish_rate=100.0)
+    settings.update(overrides)
+    return AttitudeSimulator(SimulatorConfig(**settings))
+
+
+def test_first_advance_yields_the_initial_state_at_t0():
+    simulator = make_simulator(initial_body_rates=(0.1, 0.2, 0.3))
+    samples = simulator.advance(0)
+    assert [s.time_ns for s in samples] == [0]
+    assert samples[0].body_rates == (0.1, 0.2, 0.3)
+    assert simulator.steps_taken == 0
+
+
+def test_stamps_are_exact_multiples_of_the_period_for_an_hour():
+    # 10 Hz samples, 0.1 s steps: one hour is 36 000 samples; a float running sum of 0.1 s
+    # would be off by microseconds by then.
+    simulator = make_simulator(integration_step_ns=100_000_000, publish_rate=10.0,
+                               initial_body_rates=(0.01, 0.02, 0.0))
+    stamps = [s.time_ns for s in simulator.advance(3600 * 10**9)]
+    assert len(stamps) == 36001
+    assert set(np.diff(stamps)) == {100_000_000}
+    assert stamps[-1] == 3600 * 10**9
+
+
+def test_publish_rate_that_does_not_divide_the_step_rate_lands_on_each_instant():
+    # 3 Hz with 1 ms steps: instants floor(k 1e9 / 3) ns lie between grid points; the shortened
+    # steps must still give the state at the stamp, i.e. the same trajectory as a 1 Hz run.
+    rates = (0.3, -0.2, 0.5)
+    odd = make_simulator(publish_rate=3.0, initial_body_rates=rates)
+    even = make_simulator(publish_rate=1.0, initial_body_rates=rates)
+    odd_samples = odd.advance(2 * 10**9)
+    assert [s.time_ns for s in odd_samples] == [0, 333_333_333, 666_666_666, 1_000_000_000,
+                                                1_333_333_333, 1_666_666_666, 2_000_000_000]
+    even_final = even.advance(2 * 10**9)[-1]
+    assert np.allclose(odd_samples[-1].quaternion, even_final.quaternion, atol=1e-12)
+    assert np.allclose(odd_samples[-1].body_rates, even_final.body_rates, atol=1e-12)
+
+
+def test_constant_body_torque_from_rest_gives_omega_equal_m_t_over_i():
+    simulator = make_simulator()
+    simulator.set_torque_command((0.0, 0.0, 0.45))
+    final = simulator.advance(2 * 10**9)[-1]
+    assert final.body_rates[2] == pytest.approx(0.45 * 2.0 / 9.0, rel=1e-14)
+    assert final.body_rates[:2] == (0.0, 0.0)
+    # Rotation about z by theta(t) = M t^2 / (2 I): yaw = 0.1 rad.
+    assert final.euler_321[2] == pytest.approx(0.45 * 4.0 / 18.0, rel=1e-12)
+
+
+def test_torque_timeout_zeroes_an_old_command_from_the_next_step_on():
+    simulator = make_simulator(torque_timeout_ns=500_000_000)
+    simulator.set_torque_command((0.4, 0.0, 0.0))
+    final = simulator.advance(10**9)[-1]
+    # Steps starting at t <= 0.5 s see a command at most 0.5 s old: 501 steps of 1 ms.
+    assert final.body_rates[0] == pytest.approx(0.4 * 0.501 / 4.0, rel=1e-13)
+
+
+def test_max_torque_clips_each_component():
+    simulator = make_simulator(max_torque=0.1)
+    simulator.set_torque_command((1.0, -0.05, -3.0))
+    assert simulator.applied_torque() == ((0.1, -0.05, -0.1), False)
+    simulator.set_torque_limits(max_torque=0.0)
+    assert simulator.applied_torque() == ((1.0, -0.05, -3.0), False)
+
+
+def test_non_finite_torque_is_refused_and_the_last_good_command_stays():
+    simulator = make_simulator()
+    simulator.set_torque_command((0.1, 0.2, 0.3))
+    for bad in ((math.nan, 0, 0), (0, math.inf, 0), (1, 2)):
+        with pytest.raises(ValueError):
+            simulator.set_torque_command(bad)
+    assert simulator.applied_torque() == ((0.1, 0.2, 0.3), False)
+
+
+def test_inertial_torque_is_held_constant_in_the_inertial_frame():
+    # Independent truth: solve_ivp of the same equations with the torque rotated by R(q)^T
+    # inside the right-hand side.
+    inertia = np.diag(MOMENTS)
+    torque_inertial = np.array([0.3, -0.2, 0.1])
+    q0 = Rotation.from_euler('ZYX', [0.4, -0.3, 0.2]).as_quat()
+    w0 = np.array([0.05, -0.1, 0.2])
+
+    def rhs(_, y):
+        q, w = y[:4], y[4:]
+        torque = Rotation.from_quat(q).inv().apply(torque_inertial)
+        dw = np.linalg.solve(inertia, torque - np.cross(w, inertia @ w))
+        x, y_, z, s = q
+        dq = 0.5 * np.array([s * w[0] + y_ * w[2] - z * w[1], s * w[1] + z * w[0] - x * w[2],
+                             s * w[2] + x * w[1] - y_ * w[0], -x * w[0] - y_ * w[1] - z * w[2]])
+        return np.concatenate([dq, dw])
+
+    reference = solve_ivp(rhs, (0, 5), np.concatenate([q0, w0]), method='DOP853',
+                          rtol=1e-12, atol=1e-13).y[:, -1]
+    simulator = make_simulator(initial_quaternion=tuple(q0), initial_body_rates=tuple(w0))
+    simulator.set_torque_command(tuple(torque_inertial), inertial=True)
+    final = simulator.advance(5 * 10**9)[-1]
+    assert np.allclose(final.body_rates, reference[4:], atol=1e-9)
+    sign = np.sign(np.dot(final.quaternion, reference[:4]))
+    assert np.allclose(final.quaternion, sign * reference[:4], atol=1e-9)
+    # The same command taken as a body torque gives a visibly different motion.
+    body = make_simulator(initial_quaternion=tuple(q0), initial_body_rates=tuple(w0))
+    body.set_torque_command(tuple(torque_inertial))
+    assert not np.allclose(body.advance(5 * 10**9)[-1].body_rates, reference[4:], atol=1e-3)
+
+
+def test_reset_returns_to_t0_with_no_torque_and_republishes_the_initial_state():
+    simulator = make_simulator(initial_body_rates=(0.1, 0.0, 0.0))
+    simulator.set_torque_command((1.0, 1.0, 1.0))
+    simulator.advance(10**9)
+    simulator.reset()
+    assert simulator.time_ns == 0 and simulator.steps_taken == 0
+    assert simulator.applied_torque() == ((0.0, 0.0, 0.0), False)
+    samples = simulator.advance(0)
+    assert [s.time_ns for s in samples] == [0]
+    assert samples[0].body_rates == (0.1, 0.0, 0.0)
+
+
+def test_same_schedule_gives_bit_identical_states():
+    def run():
+        simulator = make_simulator(initial_body_rates=(0.2, -0.1, 0.3), publish_rate=50.0)
+        states = []
+        for k, torque in enumerate([(0.1, 0, 0), (0, -0.2, 0.05), (0, 0, 0)]):
+            simulator.set_torque_command(torque, inertial=k == 1)
+            states += [s.quaternion + s.body_rates for s in simulator.advance((k + 1) * 10**9)]
+        return states
+    assert run() == run()
+
+
+def test_changing_publish_rate_never_schedules_into_the_past():
+    simulator = make_simulator(publish_rate=10.0)
+    simulator.advance(1_005_000_000)  # last sample at 1.0 s, state at 1.005 s
+    simulator.set_publish_rate(1000.0)
+    stamps = [s.time_ns for s in simulator.advance(1_010_000_000)]
+    assert stamps == list(range(1_005_000_000, 1_010_000_001, 1_000_000))
+    simulator.set_publish_rate(4.0)
+    assert simulator.next_sample_ns == 1_250_000_000
+
+
+def test_torque_free_invariants_hold_in_samples():
+    simulator = make_simulator(initial_body_rates=(0.3, 0.01, 0.2), publish_rate=1.0)
+    samples = simulator.advance(60 * 10**9)
+    energy = np.array([s.kinetic_energy for s in samples])
+    momentum = np.array([s.angular_momentum for s in samples])
+    assert np.ptp(energy) / energy[0] < 1e-12
+    assert np.max(np.abs(momentum - momentum[0])) / np.linalg.norm(momentum[0]) < 1e-11
+    assert max(s.quaternion_norm_error for s in samples) < 1e-15
