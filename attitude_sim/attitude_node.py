@@ -39,10 +39,9 @@ CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
 MAX_WAKE_PERIOD_S = 0.01
 # A step integrated later than one wake period plus this after it fell due counts as late.
 LATE_MARGIN_NS = 2_000_000
-# As fast as possible: at most this much wall time per timer callback, so torque commands
-# and service calls are served between bursts.
-BURST_BUDGET_S = 0.002
 WARN_THROTTLE_S = 2.0
+# As fast as possible: wall time per timer callback, s.
+BURST_BUDGET_S = 0.002
 
 
 def _descriptor(spec):
@@ -182,14 +181,14 @@ class AttitudeNode(Node):
         if self._pacer is not None:
             self._catch_up()
             return
-        # As fast as possible: bursts of samples, yielding to the executor between bursts.
+        # As fast as possible: a burst of samples per callback. One executor cycle costs about
+        # as much as two samples, so one sample per callback would halve the speed; the budget
+        # bounds how long torque commands and service calls wait.
         deadline = time.perf_counter() + BURST_BUDGET_S
         simulator = self._simulator
-        while True:
+        while time.perf_counter() < deadline:
             for sample in simulator.advance(simulator.next_sample_ns):
                 self._publish(sample)
-            if time.perf_counter() >= deadline:
-                return
 
     # -- inputs -------------------------------------------------------------------------------
     def _on_torque(self, message):

@@ -26,7 +26,10 @@ TOPICS = {'attitude/quaternion': QuaternionStamped, 'attitude/euler': Vector3Sta
           'attitude/body_rates': Vector3Stamped, 'attitude/imu': Imu,
           'attitude/angular_momentum': Vector3Stamped, '/diagnostics': DiagnosticArray,
           '/clock': Clock}
-FAST = {'real_time_factor': 0.0, 'publish_clock': True}
+# Paced at 5x: one sample per wake-up, so a collector in the same executor misses none. (As
+# fast as possible, samples come in bursts that only another process can keep up with: see
+# test_attitude_node_process.py.)
+FAST = {'real_time_factor': 5.0, 'publish_clock': True}
 
 
 def plant(context, **parameters):
@@ -197,14 +200,19 @@ def test_bad_torque_input_is_dropped_without_touching_the_state():
 
 def test_run_time_parameters_change_and_bad_values_are_refused():
     with ros_context() as (context, executor):
-        node, probe, got = rig(context, executor, **FAST)
+        node, probe, got = rig(context, executor, real_time_factor=5.0)
         executor.remove_node(probe)  # only the node's own parameter service is needed here
         results = node.set_parameters([Parameter('publish_rate', value=20.0)])
         assert results[0].successful
         refused = node.set_parameters([Parameter('publish_rate', value=-5.0),
-                                       Parameter('integration_step', value=0.01)])
-        assert not refused[0].successful and "'publish_rate'" in refused[0].reason
-        assert not refused[1].successful  # read-only
+                                       Parameter('publish_rate', value=0.0),
+                                       Parameter('integration_step', value=0.01),
+                                       Parameter('real_time_factor', value=0.0)])
+        assert [r.successful for r in refused] == [False] * 4
+        assert 'publish_rate' in refused[0].reason  # rclpy's own range check
+        assert "parameter 'publish_rate'" in refused[1].reason  # ours: the range is open at 0
+        assert 'read-only' in refused[2].reason
+        assert 'publish_clock' in refused[3].reason
         executor.add_node(probe)
         spin_until(executor, lambda: got.count('attitude/quaternion') > 20, 20, 'samples')
     stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]

@@ -1,0 +1,219 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""attitude_node benchmark: speed as fast as possible, and timing quality in real time.
+
+Runs the installed ``attitude_node`` as a subprocess (as ``ros2 run`` would) and measures it
+from a separate process with rclpy:
+
+* as fast as possible (``real_time_factor: 0``, ``/clock``), 1 kHz integration, 100 Hz
+  publishing of every topic: achieved real-time factor, against the pure simulator (the same
+  stepping with no ROS) as the baseline in the same run;
+* real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
+  jitter at the subscriber, torque-command-to-first-affected-sample latency, and drift of
+  simulation time against wall time (``--drift-seconds``, 600 for the 10-minute figure).
+
+Run: ``make bench`` or ``source env.sh && python -m bench.bench_node [--drift-seconds 600]``.
+"""
+
+import argparse
+import os
+import subprocess
+import time
+
+from ament_index_python.packages import get_package_prefix
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import numpy as np
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+from bench.common import print_table
+
+INERTIA = [4.0, 7.0, 9.0]
+COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
+          '-p', 'publish_rate:=100.0', '-p', 'integrator:=rk4']
+QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+TARGETS = {'rtf': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0, 'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0}
+
+
+def start_node(*parameters):
+    exe = os.path.join(get_package_prefix('attitude_sim'), 'lib', 'attitude_sim',
+                       'attitude_node')
+    return subprocess.Popen([exe, '--ros-args', *COMMON, *parameters],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def cpu_seconds(pid):
+    with open(f'/proc/{pid}/stat') as stat:
+        fields = stat.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+class Probe:
+    """Receives the plant's samples in this process, with receive wall times."""
+
+    def __init__(self, context):
+        self.node = rclpy.create_node('bench_probe', context=context)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.rates = []  # (receive wall ns, stamp ns, wx)
+        self.quaternions = 0
+        self.node.create_subscription(Vector3Stamped, 'attitude/body_rates', self._on_rates, QOS)
+        self.node.create_subscription(QuaternionStamped, 'attitude/quaternion',
+                                      self._on_quaternion, QOS)
+        self.torque = self.node.create_publisher(Vector3Stamped, 'torque', 10)
+
+    def _on_rates(self, message):
+        stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+        self.rates.append((time.monotonic_ns(), stamp, message.vector.x))
+
+    def _on_quaternion(self, _):
+        self.quaternions += 1
+
+    def spin(self, seconds, every=None):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.001)
+            if every is not None:
+                every()
+
+    def wait_for_samples(self, timeout_s=20):
+        deadline = time.monotonic() + timeout_s
+        while not self.rates:
+            if time.monotonic() > deadline:
+                raise RuntimeError('attitude_node published nothing')
+            self.executor.spin_once(timeout_sec=0.01)
+
+
+def pure_simulator_rtf(seconds=2.0):
+    simulator = AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values(INERTIA), initial_quaternion=(0, 0, 0, 1),
+        initial_body_rates=(0.3, 0.02, -0.2), integration_step_ns=1_000_000, integrator='rk4',
+        publish_rate=100.0))
+    start = time.perf_counter()
+    simulator.advance(int(seconds * 1e9))
+    return seconds / (time.perf_counter() - start)
+
+
+def as_fast_as_possible(context, seconds):
+    node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
+                      '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]')
+    probe = Probe(context)
+    try:
+        probe.wait_for_samples()
+        first_wall, first_stamp, _ = probe.rates[-1]
+        probe.spin(seconds)
+        last_wall, last_stamp, _ = probe.rates[-1]
+        stamps = [s for _, s, _ in probe.rates]
+    finally:
+        node.terminate()
+        node.wait(10)
+        probe.node.destroy_node()
+    gaps = int(np.count_nonzero(np.diff(stamps) != 10_000_000))
+    return (last_stamp - first_stamp) / (last_wall - first_wall), gaps, len(stamps)
+
+
+def real_time(context, seconds):
+    node = start_node('-p', 'real_time_factor:=1.0', '-p', 'initial_body_rates:=[0.0, 0.0, 0.0]')
+    probe = Probe(context)
+    toggles = []  # (send wall ns, new torque)
+    state = {'next': 0.0, 'torque': 0.0}
+    rng = np.random.default_rng(1)
+
+    def toggle():
+        now = time.monotonic()
+        if now >= state['next']:
+            state['torque'] = 0.4 if state['torque'] <= 0 else -0.4
+            message = Vector3Stamped()
+            message.vector.x = state['torque']
+            toggles.append((time.monotonic_ns(), state['torque']))
+            probe.torque.publish(message)
+            state['next'] = now + rng.uniform(0.15, 0.25)
+
+    try:
+        probe.wait_for_samples()
+        probe.spin(1.0)  # discovery of the torque publisher
+        cpu0, wall0 = cpu_seconds(node.pid), time.monotonic()
+        start_index = len(probe.rates)
+        probe.spin(seconds, every=toggle)
+        cpu = (cpu_seconds(node.pid) - cpu0) / (time.monotonic() - wall0) * 100
+    finally:
+        node.terminate()
+        node.wait(10)
+        probe.node.destroy_node()
+    samples = np.array(probe.rates[start_index:], dtype=float)
+    walls, stamps, wx = samples[:, 0], samples[:, 1], samples[:, 2]
+    period_error = np.abs(np.diff(walls) - np.diff(stamps)) / 1e6
+    # Drift: receive time minus stamp, minimum over a window (delivery delay filtered out), at
+    # the start versus at the end of the run.
+    offset = walls - stamps
+    window = min(500, len(offset) // 4)
+    drift = (np.min(offset[-window:]) - np.min(offset[:window])) / 1e6
+    latencies = first_affected_latencies(toggles, walls, wx)
+    return {'cpu': cpu, 'jitter_p99': float(np.percentile(period_error, 99)),
+            'latency_p50': float(np.percentile(latencies, 50)),
+            'latency_p99': float(np.percentile(latencies, 99)), 'drift': float(drift),
+            'toggles': len(latencies), 'samples': len(walls)}
+
+
+def first_affected_latencies(toggles, walls, wx):
+    """Wall ms from each torque toggle to the first sample whose rate increment changed.
+
+    About a principal axis from rest under a constant torque the rate grows by exactly the same
+    amount every publish period, so the first increment that differs marks the first sample
+    the new command touched.
+    """
+    increments = np.diff(wx)
+    latencies = []
+    for sent_ns, torque in toggles:
+        index = int(np.searchsorted(walls, sent_ns))
+        for k in range(max(index, 1), len(increments)):
+            if np.sign(increments[k]) == np.sign(torque) and \
+                    abs(increments[k - 1] - increments[k]) > 1e-9:
+                latencies.append((walls[k + 1] - sent_ns) / 1e6)
+                break
+    return np.array(latencies)
+
+
+def verdict(ok):
+    return 'met' if ok else 'NOT met'
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--fast-seconds', type=float, default=10.0)
+    parser.add_argument('--real-time-seconds', type=float, default=30.0)
+    parser.add_argument('--drift-seconds', type=float, default=None,
+                        help='length of the real-time run (default: --real-time-seconds)')
+    args = parser.parse_args(argv)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        baseline = pure_simulator_rtf()
+        rtf, gaps, count = as_fast_as_possible(context, args.fast_seconds)
+        rt = real_time(context, args.drift_seconds or args.real_time_seconds)
+    finally:
+        rclpy.try_shutdown(context=context)
+    print_table(['measure', 'value', 'target', 'verdict'], [
+        ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
+         '-', '-'],
+        ['attitude_node as fast as possible, 1 kHz / 100 Hz, all topics: real-time factor',
+         f'{rtf:.0f}', f'>= {TARGETS["rtf"]:.0f}', verdict(rtf >= TARGETS['rtf'])],
+        ['  samples received / stamp gaps', f'{count} / {gaps}', '0 gaps', verdict(gaps == 0)],
+        ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
+         f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
+        ['  publish period jitter p99, ms', f'{rt["jitter_p99"]:.2f}',
+         f'<= {TARGETS["jitter_ms"]:.0f}', verdict(rt['jitter_p99'] <= TARGETS['jitter_ms'])],
+        [f'  torque -> first affected sample p50 / p99, ms ({rt["toggles"]} commands)',
+         f'{rt["latency_p50"]:.2f} / {rt["latency_p99"]:.2f}',
+         f'<= {TARGETS["latency_ms"]:.0f}', verdict(rt['latency_p99'] <= TARGETS['latency_ms'])],
+        [f'  drift of simulation vs wall time over {args.drift_seconds or args.real_time_seconds:g}'
+         ' s, ms', f'{rt["drift"]:.3f}', f'<= {TARGETS["drift_ms"]:.0f}',
+         verdict(abs(rt['drift']) <= TARGETS['drift_ms'])],
+    ], title='attitude_node')
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,158 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""The installed attitude_node executable: start-up errors, signals, params file, namespaces,
+determinism as fast as possible, and a torque flood."""
+
+import math
+import signal
+import time
+
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import pytest
+import rclpy
+from ros_harness import (Collector, ROOT, ros_context, spin_until, stamp_ns, start_executable,
+                         stop)
+from sensor_msgs.msg import Imu
+from std_srvs.srv import SetBool
+
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+
+PARAMS_FILE = ROOT / 'install' / 'attitude_sim' / 'share' / 'attitude_sim' / 'config' / \
+    'attitude_sim.yaml'
+
+
+@pytest.mark.parametrize('arguments, fragment', [
+    (['-p', 'inertia:=[1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]'], "'inertia'"),
+    (['-p', 'inertia:=[1.0, 1.0, 3.0]'], 'triangle'),
+    (['-p', 'integrator:=leapfrog'], "'integrator'"),
+    (['-p', 'real_time_factor:=0.0'], "'real_time_factor'"),
+    (['-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 0.0]'], "'initial_quaternion'"),
+    (['-p', 'publish_rate:=-1.0'], 'publish_rate'),
+])
+def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
+    process = start_executable('attitude_node', *arguments)
+    _, err = process.communicate(timeout=20)
+    assert process.returncode == 2, err
+    lines = [line for line in err.splitlines() if line.startswith('attitude_node:')]
+    assert len(lines) == 1 and fragment in lines[0], err
+    assert 'Traceback' not in err
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_params_file_loads_and_signals_shut_down_cleanly(sig):
+    process = start_executable('attitude_node', '--params-file', str(PARAMS_FILE),
+                               '-p', 'real_time_factor:=4.0')
+    with ros_context() as (context, executor):
+        probe = rclpy.create_node('probe', context=context)
+        executor.add_node(probe)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped})
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= 5, 20, 'samples')
+    returncode, _, err = stop(process, sig)
+    assert returncode == 0, err
+    assert 'Traceback' not in err
+    assert 'inertia' not in err  # the file's values were accepted
+
+
+def test_two_spacecraft_in_two_namespaces_do_not_clash():
+    one = start_executable('attitude_node', '-r', '__ns:=/sat1', '-p', 'real_time_factor:=4.0',
+                           '-p', 'initial_body_rates:=[0.1, 0.0, 0.0]')
+    two = start_executable('attitude_node', '-r', '__ns:=/sat2', '-p', 'real_time_factor:=4.0',
+                           '-p', 'initial_body_rates:=[0.0, 0.0, -0.2]')
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'/sat1/attitude/body_rates': Vector3Stamped,
+                                    '/sat2/attitude/body_rates': Vector3Stamped})
+            spin_until(executor, lambda: min(got.count(t) for t in got.messages) >= 5 and
+                       len(got.messages) == 2, 20, 'both spacecraft')
+    finally:
+        for process in (one, two):
+            assert stop(process)[0] == 0
+    assert {m.vector.x for m in got.messages['/sat1/attitude/body_rates']} == {0.1}
+    assert {m.vector.z for m in got.messages['/sat2/attitude/body_rates']} == {-0.2}
+
+
+def record_fast_run(sim_seconds):
+    """Serialized outputs of one as-fast-as-possible run, started paused so none is missed.
+
+    A 10 kHz step and 20 Hz publishing keep the sample rate low enough for this Python
+    subscriber to take every message.
+    """
+    topics = ['attitude/quaternion', 'attitude/euler', 'attitude/body_rates', 'attitude/imu',
+              'attitude/angular_momentum']
+    process = start_executable(
+        'attitude_node', '-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
+        '-p', 'start_paused:=true', '-p', 'integration_step:=0.0001', '-p', 'publish_rate:=20.0',
+        '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]', '-p', 'inertia:=[4.0, 7.0, 9.0]')
+    received = {topic: [] for topic in topics}
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            types = {'attitude/imu': Imu, 'attitude/quaternion': QuaternionStamped}
+            for topic in topics:
+                probe.create_subscription(types.get(topic, Vector3Stamped), topic,
+                                          received[topic].append, 1000, raw=True)
+            client = probe.create_client(SetBool, '/attitude_dynamics/pause')
+            assert client.wait_for_service(timeout_sec=20)
+            spin_until(executor, lambda: all(
+                probe.count_publishers(t) for t in topics), 20, 'publishers')
+            time.sleep(0.5)  # let every subscription match before the first sample
+            future = client.call_async(SetBool.Request(data=False))
+            spin_until(executor, future.done, 10, 'resume')
+            samples = sim_seconds * 20 + 1
+            spin_until(executor, lambda: min(len(v) for v in received.values()) >= samples,
+                       60, f'{samples} samples per topic')
+    finally:
+        stop(process)
+    return {topic: messages[:sim_seconds * 20 + 1] for topic, messages in received.items()}
+
+
+def test_as_fast_as_possible_runs_are_bit_identical():
+    first, second = record_fast_run(20), record_fast_run(20)
+    for topic in first:
+        assert first[topic] == second[topic], topic
+    assert len(set(first['attitude/quaternion'])) == len(first['attitude/quaternion'])
+
+
+def test_torque_flood_neither_crashes_nor_corrupts_the_state():
+    process = start_executable('attitude_node', '-p', 'real_time_factor:=1.0',
+                               '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]',
+                               '-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'publish_rate:=50.0')
+    bad = [((math.nan, 0.0, 0.0), ''), ((0.0, math.inf, 0.0), 'body'),
+           ((1.0, 1.0, 1.0), 'moon'), ((0.0, 0.0, 0.0), 'world'), ((0.0, 0.0, 0.0), '')]
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
+            publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
+            spin_until(executor, lambda: publisher.get_subscription_count() > 0, 20, 'node')
+            message = Vector3Stamped()
+            sent, start = 0, time.monotonic()
+            while time.monotonic() - start < 3.0:
+                for _ in range(100):
+                    (message.vector.x, message.vector.y, message.vector.z), \
+                        message.header.frame_id = bad[sent % len(bad)]
+                    publisher.publish(message)
+                    sent += 1
+                executor.spin_once(timeout_sec=0)
+            rate = sent / (time.monotonic() - start)
+            count = got.count('attitude/body_rates')
+            spin_until(executor, lambda: got.count('attitude/body_rates') > count + 25, 10,
+                       'samples after the flood')
+    finally:
+        returncode, _, err = stop(process)
+    assert rate >= 10_000, f'flood reached only {rate:.0f} Hz'
+    assert returncode == 0 and 'Traceback' not in err
+    assert 'dropped; last good torque kept' in err
+    # Only zero torques were valid: the published trajectory is the torque-free one.
+    reference = AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values([4.0, 7.0, 9.0]), initial_quaternion=(0, 0, 0, 1),
+        initial_body_rates=(0.3, 0.02, -0.2), integration_step_ns=1_000_000, integrator='rk4',
+        publish_rate=50.0))
+    for message in got.messages['attitude/body_rates']:
+        expected = reference.advance(stamp_ns(message))[-1]
+        assert (message.vector.x, message.vector.y, message.vector.z) == expected.body_rates
