@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""attitude_node: the ROS 2 shell around :class:`attitude_sim.simulator.AttitudeSimulator`.
+"""
+attitude_node: the ROS 2 shell around :class:`attitude_sim.simulator.AttitudeSimulator`.
 
 Torque in (``torque``), attitude out (``attitude/*``, ``/diagnostics``, ``/clock``); the ROS API
 is the contract in ``../shared/INTERFACE.md`` and the README. All the physics and all the
@@ -10,6 +11,12 @@ time-keeping live in the simulator and the pacer; this module translates.
 import sys
 import time
 
+from attitude_sim.pacing import Pacer
+from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS,
+                                     seconds_to_nanoseconds, validate_value)
+from attitude_sim.ros_messages import (all_finite, set_quaternion, set_vector3,
+                                       stamp_from_nanoseconds, vector3_values)
+from attitude_sim.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
@@ -22,13 +29,6 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMessage
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
-
-from attitude_sim.pacing import Pacer
-from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS,
-                                     seconds_to_nanoseconds, validate_value)
-from attitude_sim.ros_messages import (all_finite, set_quaternion, set_vector3,
-                                       stamp_from_nanoseconds, vector3_values)
-from attitude_sim.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
 
 # Reliable, volatile, keep-last 10: what `ros2 bag record`, RViz and PlotJuggler ask by default.
 STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)

@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Wall-clock pacing of the simulation: which simulation time is due, and how late we are.
+"""
+Wall-clock pacing of the simulation: which simulation time is due, and how late we are.
 
 Pure integer arithmetic on nanoseconds, no ROS. The simulation time due at wall time ``w`` is
 ``sim_anchor + (w - wall_anchor) * real_time_factor``: it is computed from the anchor every
@@ -28,19 +29,20 @@ class Pacer:
 
     @property
     def real_time_factor(self):
-        """Simulated seconds per wall-clock second."""
+        """Return the simulated seconds per wall-clock second."""
         return float(self._factor)
 
     def due_sim_ns(self, wall_ns):
-        """Simulation time (ns) that should have been reached at ``wall_ns``."""
+        """Return the simulation time (ns) that should have been reached at ``wall_ns``."""
         return self._sim_anchor + int((wall_ns - self._wall_anchor) * self._factor)
 
     def due_wall_ns(self, sim_ns):
-        """Wall time (ns) at which simulation time ``sim_ns`` falls due."""
+        """Return the wall time (ns) at which simulation time ``sim_ns`` falls due."""
         return self._wall_anchor + int((sim_ns - self._sim_anchor) / self._factor)
 
     def late_steps(self, first_step_end_ns, last_step_end_ns, step_ns, wall_ns, allowance_ns):
-        """Count steps ending in [first, last] whose due wall time is over ``allowance_ns`` ago.
+        """
+        Count steps ending in [first, last] whose due wall time is over ``allowance_ns`` ago.
 
         A step is late when it is integrated more than ``allowance_ns`` (the timer period plus
         a margin) after it fell due: the symptom of a machine that cannot keep the pace.

@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""attitude_node's parameters as data: names, defaults, units, ranges and validation.
+"""
+attitude_node's parameters as data: names, defaults, units, ranges and validation.
 
 No ROS import: the node turns :data:`PARAMETERS` into ``ParameterDescriptor`` declarations and
 calls :func:`validate_value` from its one on-set-parameters callback (start-up and run time
@@ -34,7 +35,8 @@ class ParameterError(ValueError):
 
 @dataclass(frozen=True)
 class ParameterSpec:
-    """One parameter: ``kind`` is 'double', 'doubles', 'string' or 'bool'.
+    """
+    One parameter: ``kind`` is 'double', 'doubles', 'string' or 'bool'.
 
     ``default`` None means declared without a value (statically typed, "not given");
     ``minimum``/``maximum`` bound scalars (``minimum_exclusive`` makes the lower bound open);
@@ -105,7 +107,8 @@ def _finite_numbers(name, value, lengths):
 
 
 def validate_value(name, value):
-    """Check one value against its spec and return it in canonical Python form.
+    """
+    Check one value against its spec and return it in canonical Python form.
 
     Unknown names are returned unchanged (the validator owns only its own parameters);
     ``None`` means "not given" and is allowed only for parameters without a default.

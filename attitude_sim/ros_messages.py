@@ -42,5 +42,5 @@ def set_quaternion(quaternion, values):
 
 
 def all_finite(values):
-    """True when every value is a finite float."""
+    """Return True when every value is a finite float."""
     return all(math.isfinite(v) for v in values)

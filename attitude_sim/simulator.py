@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The attitude plant as a pure state machine: time, state, torque command, samples.
+"""
+The attitude plant as a pure state machine: time, state, torque command, samples.
 
 No ROS here: ``attitude_node`` translates messages and parameters into calls on
 :class:`AttitudeSimulator`, so the same torque schedule fed to either gives the same states.
@@ -37,7 +38,8 @@ NANOSECONDS_PER_SECOND = 1_000_000_000
 
 @dataclass(frozen=True)
 class SimulatorConfig:
-    """Everything that defines a run; validated by the caller (see ``parameters``).
+    """
+    Everything that defines a run; validated by the caller (see ``parameters``).
 
     Attributes
     ----------
@@ -57,6 +59,7 @@ class SimulatorConfig:
         A command older than this is treated as zero; 0 holds it forever.
     max_torque : float
         Per-component saturation, N m; 0 means none.
+
     """
 
     inertia: object
@@ -71,7 +74,8 @@ class SimulatorConfig:
 
 @dataclass(frozen=True)
 class Sample:
-    """One published state and the quantities derived from it.
+    """
+    One published state and the quantities derived from it.
 
     ``euler_321`` is ``(roll, pitch, yaw)`` in rad (the topic order x, y, z); ``gimbal_lock``
     says the pitch is at +-90 deg, where roll is reported as 0 and yaw carries the rotation.
@@ -84,7 +88,7 @@ class Sample:
     gimbal_lock: bool
     angular_momentum: tuple
     kinetic_energy: float
-    quaternion_norm_error: float
+    quaternion_norm_error: float  # | |q| - 1 | the last step left before renormalisation
 
 
 class AttitudeSimulator:
@@ -114,7 +118,7 @@ class AttitudeSimulator:
 
     @property
     def time_ns(self):
-        """Simulation time, integer nanoseconds since t = 0."""
+        """Return the simulation time, integer nanoseconds since t = 0."""
         return self._time_ns
 
     @property
@@ -129,12 +133,13 @@ class AttitudeSimulator:
 
     @property
     def integration_step_ns(self):
-        """The fixed step, ns."""
+        """Return the fixed step, ns."""
         return self._step_ns
 
     # -- run-time settings -------------------------------------------------------------------
     def set_publish_rate(self, publish_rate):
-        """Sample at ``publish_rate`` Hz of simulation time from now on.
+        """
+        Sample at ``publish_rate`` Hz of simulation time from now on.
 
         Sample instants stay multiples of the new period counted from t = 0; the next one is
         the first at or after the current time that has not been produced yet.
@@ -156,7 +161,8 @@ class AttitudeSimulator:
             self._torque_timeout_ns = int(torque_timeout_ns)
 
     def set_torque_command(self, torque, inertial=False):
-        """Hold ``torque`` (N m, 3 floats) from the next step on, in body or inertial axes.
+        """
+        Hold ``torque`` (N m, 3 floats) from the next step on, in body or inertial axes.
 
         Raises ``ValueError`` for a non-finite or wrongly sized torque; the previous command
         then stays in force.
@@ -186,7 +192,7 @@ class AttitudeSimulator:
 
     # -- time --------------------------------------------------------------------------------
     def sample_time_ns(self, index):
-        """The instant of sample ``index``, ``floor(index * 1e9 / publish_rate)`` ns."""
+        """Return the instant of sample ``index``, ``floor(index * 1e9 / publish_rate)`` ns."""
         return math.floor(index * NANOSECONDS_PER_SECOND / self._publish_rate)
 
     def _first_sample_index_after(self, time_ns):
@@ -206,7 +212,8 @@ class AttitudeSimulator:
         return self._next_sample_ns
 
     def advance(self, until_ns):
-        """Integrate up to ``until_ns`` (not beyond) and return the samples produced, in order.
+        """
+        Integrate up to ``until_ns`` (not beyond) and return the samples produced, in order.
 
         The state only moves to grid points and sample instants, so ``time_ns`` may stay a
         little short of ``until_ns``. A sample due at the current time (t = 0 on the first call,
@@ -240,7 +247,7 @@ class AttitudeSimulator:
 
     # -- outputs -----------------------------------------------------------------------------
     def sample(self):
-        """The current state as a :class:`Sample` with its derived quantities."""
+        """Return the current state as a :class:`Sample` with its derived quantities."""
         state = self._state
         q, omega = state[:4], state[4:]
         (yaw, pitch, roll), gimbal_lock = quaternion_to_euler(q, '321', return_singular=True)
@@ -254,5 +261,5 @@ class AttitudeSimulator:
             gimbal_lock=bool(gimbal_lock),
             angular_momentum=tuple(float(v) for v in momentum),
             kinetic_energy=float(kinetic_energy(omega, inertia)),
-            quaternion_norm_error=abs(math.sqrt(sum(v * v for v in q)) - 1.0),
+            quaternion_norm_error=self._stepper.norm_error,
         )

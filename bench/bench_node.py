@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""attitude_node benchmark: speed as fast as possible, and timing quality in real time.
+"""
+attitude_node benchmark: speed as fast as possible, and timing quality in real time.
 
 Runs the installed ``attitude_node`` as a subprocess (as ``ros2 run`` would) and measures it
 from a separate process with rclpy:
@@ -21,15 +22,14 @@ import subprocess
 import time
 
 from ament_index_python.packages import get_package_prefix
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
-from bench.common import print_table
 
 INERTIA = [4.0, 7.0, 9.0]
 COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
@@ -159,7 +159,8 @@ def real_time(context, seconds):
 
 
 def first_affected_latencies(toggles, walls, wx):
-    """Wall ms from each torque toggle to the first sample whose rate increment changed.
+    """
+    Wall ms from each torque toggle to the first sample whose rate increment changed.
 
     About a principal axis from rest under a constant torque the rate grows by exactly the same
     amount every publish period, so the first increment that differs marks the first sample
@@ -188,12 +189,13 @@ def main(argv=None):
     parser.add_argument('--drift-seconds', type=float, default=None,
                         help='length of the real-time run (default: --real-time-seconds)')
     args = parser.parse_args(argv)
+    run_seconds = args.drift_seconds or args.real_time_seconds
     context = rclpy.Context()
     rclpy.init(context=context)
     try:
         baseline = pure_simulator_rtf()
         rtf, gaps, count = as_fast_as_possible(context, args.fast_seconds)
-        rt = real_time(context, args.drift_seconds or args.real_time_seconds)
+        rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
     print_table(['measure', 'value', 'target', 'verdict'], [
@@ -201,7 +203,9 @@ def main(argv=None):
          '-', '-'],
         ['attitude_node as fast as possible, 1 kHz / 100 Hz, all topics: real-time factor',
          f'{rtf:.0f}', f'>= {TARGETS["rtf"]:.0f}', verdict(rtf >= TARGETS['rtf'])],
-        ['  samples received / stamp gaps', f'{count} / {gaps}', '0 gaps', verdict(gaps == 0)],
+        # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
+        ['  samples received by the Python probe / gaps in them', f'{count} / {gaps}', '-',
+         '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99, ms', f'{rt["jitter_p99"]:.2f}',
@@ -209,9 +213,8 @@ def main(argv=None):
         [f'  torque -> first affected sample p50 / p99, ms ({rt["toggles"]} commands)',
          f'{rt["latency_p50"]:.2f} / {rt["latency_p99"]:.2f}',
          f'<= {TARGETS["latency_ms"]:.0f}', verdict(rt['latency_p99'] <= TARGETS['latency_ms'])],
-        [f'  drift of simulation vs wall time over {args.drift_seconds or args.real_time_seconds:g}'
-         ' s, ms', f'{rt["drift"]:.3f}', f'<= {TARGETS["drift_ms"]:.0f}',
-         verdict(abs(rt['drift']) <= TARGETS['drift_ms'])],
+        [f'  drift of simulation vs wall time over {run_seconds:g} s, ms', f'{rt["drift"]:.3f}',
+         f'<= {TARGETS["drift_ms"]:.0f}', verdict(abs(rt['drift']) <= TARGETS['drift_ms'])],
     ], title='attitude_node')
 
 

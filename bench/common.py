@@ -6,7 +6,8 @@ import time
 
 
 def microseconds_per_call(function, number=2000, repeat=7):
-    """Return the best-of-``repeat`` mean wall time of ``function()`` in microseconds.
+    """
+    Return the best-of-``repeat`` mean wall time of ``function()`` in microseconds.
 
     The minimum over repeats is the least noisy estimate of the cost on a shared machine.
     """

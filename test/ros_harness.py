@@ -1,6 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""Helpers for tests that drive nodes with rclpy: private contexts, collectors, subprocesses.
+"""
+Helpers for tests that drive nodes with rclpy: private contexts, collectors, subprocesses.
 
 Every test gets its own ``rclpy`` context (so nodes never leak between tests) and waits with a
 deadline, never a retry loop. Subprocesses inherit ROS_DOMAIN_ID and
@@ -73,7 +74,7 @@ class Collector:
 
 
 def stamp_ns(message):
-    """A stamped message's header stamp as integer nanoseconds."""
+    """Return a stamped message's header stamp as integer nanoseconds."""
     return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
 
 

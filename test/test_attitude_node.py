@@ -4,6 +4,9 @@
 
 import math
 
+from attitude_sim.attitude_node import AttitudeNode
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -15,10 +18,6 @@ from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
-
-from attitude_sim.attitude_node import AttitudeNode
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 
 MOMENTS = [4.0, 7.0, 9.0]
 RATES = [0.3, 0.02, -0.2]
@@ -96,7 +95,7 @@ def test_torque_free_outputs_agree_with_each_other_and_with_the_pure_simulator()
         assert np.allclose(momentum, Rotation.from_quat(q).apply(np.multiply(MOMENTS, rates)),
                            atol=1e-14)
         assert np.linalg.norm(momentum - momentum0) < 1e-12
-    energies = [float(dict((v.key, v.value) for v in m.status[0].values)['kinetic_energy_J'])
+    energies = [float({v.key: v.value for v in m.status[0].values}['kinetic_energy_J'])
                 for m in got.messages['/diagnostics']]
     assert len(energies) >= 3 and np.ptp(energies) < 1e-13
     imu = got.messages['attitude/imu'][0]

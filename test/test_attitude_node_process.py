@@ -1,12 +1,17 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
-"""The installed attitude_node executable: start-up errors, signals, params file, namespaces,
-determinism as fast as possible, and a torque flood."""
+"""
+The installed attitude_node executable: start-up errors, signals, params file, namespaces.
+
+Also determinism as fast as possible, and a torque flood.
+"""
 
 import math
 import signal
 import time
 
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
@@ -14,9 +19,6 @@ from ros_harness import (Collector, ROOT, ros_context, spin_until, stamp_ns, sta
                          stop)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool
-
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 
 PARAMS_FILE = ROOT / 'install' / 'attitude_sim' / 'share' / 'attitude_sim' / 'config' / \
     'attitude_sim.yaml'
@@ -75,7 +77,8 @@ def test_two_spacecraft_in_two_namespaces_do_not_clash():
 
 
 def record_fast_run(sim_seconds):
-    """Serialized outputs of one as-fast-as-possible run, started paused so none is missed.
+    """
+    Return the serialized outputs of one as-fast-as-possible run, started paused so none is missed.
 
     A 10 kHz step and 20 Hz publishing keep the sample rate low enough for this Python
     subscriber to take every message.

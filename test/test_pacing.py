@@ -2,9 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Wall-clock pacing: exact, drift-free mapping and late-step counting."""
 
-import pytest
-
 from attitude_sim.pacing import Pacer
+import pytest
 
 HOUR_NS = 3600 * 10**9
 

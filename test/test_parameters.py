@@ -4,10 +4,9 @@
 
 import math
 
-import pytest
-
 from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS, SPECS,
                                      validate_value)
+import pytest
 
 
 def defaults(**overrides):

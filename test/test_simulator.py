@@ -4,21 +4,20 @@
 
 import math
 
+from attitude_sim.dynamics import Inertia
+from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
-
 MOMENTS = (4.0, 7.0, 9.0)
 
 
 def make_simulator(**overrides):
-    settings = dict(inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
-                    initial_body_rates=(0.0, 0.0, 0.0), integration_step_ns=1_000_000,
-                    integrator='rk4', publish_rate=100.0)
+    settings = {'inertia': Inertia.from_values(MOMENTS), 'initial_quaternion': (0, 0, 0, 1),
+                'initial_body_rates': (0.0, 0.0, 0.0), 'integration_step_ns': 1_000_000,
+                'integrator': 'rk4', 'publish_rate': 100.0}
     settings.update(overrides)
     return AttitudeSimulator(SimulatorConfig(**settings))
 
