@@ -1,0 +1,289 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Direction cosine matrices: quaternion <-> DCM and rotation matrix, validation.
+
+``R = R(q)`` maps body components to inertial components (``v_I = R v_B``); the lecture's
+direction cosine matrix is its transpose, ``C = ^B Q ^I = R^T`` (inertial to body). A matrix is
+accepted as a rotation when ``max|C C^T - I| <= tolerance`` and ``det C > 0``; every function
+that reads a matrix checks this (:func:`validate_dcm` can project onto the rotations instead).
+
+"""
+
+import math
+
+from attitude_sim.rotations import _dispatch
+from attitude_sim.rotations._dispatch import MATH
+from attitude_sim.rotations.quaternion import canonical_kernel, checked_quaternions
+import numpy as np
+
+#: Default ``tolerance`` of :func:`validate_dcm` and of every function that reads a DCM:
+#: largest accepted ``max|C C^T - I|``. Round-off of products of a few rotations is ~1e-15;
+#: matrices typed with 6 to 10 digits miss by far more and must be projected explicitly.
+ORTHONORMALITY_TOLERANCE = 1e-9
+
+_M = (3, 3)
+
+
+class NotARotationError(ValueError):
+    """A matrix that is not a proper rotation: not orthonormal, a reflection, or non-finite."""
+
+
+def rotation_matrix_kernel(xp, x, y, z, w):
+    """Entries of ``R(q)``, row-major, for any non-zero ``q`` (normalised by ``2 / |q|^2``)."""
+    scale = 2.0 / (x * x + y * y + z * z + w * w)
+    xs, ys, zs = x * scale, y * scale, z * scale
+    xx, yy, zz = x * xs, y * ys, z * zs
+    xy, xz, yz = x * ys, x * zs, y * zs
+    wx, wy, wz = w * xs, w * ys, w * zs
+    return (1.0 - (yy + zz), xy - wz, xz + wy,
+            xy + wz, 1.0 - (xx + zz), yz - wx,
+            xz - wy, yz + wx, 1.0 - (xx + yy))
+
+
+def dcm_kernel(xp, x, y, z, w):
+    """Entries of ``C(q) = R(q)^T = R(conj(q))``, row-major."""
+    return rotation_matrix_kernel(xp, -x, -y, -z, w)
+
+
+# Shepperd's method: four formulas for 4 q_m q, each exact when its |q_m| is the largest
+# (1 + trace = 4 w^2, 1 + 2 r_ii - trace = 4 q_i^2); picking the largest keeps every division
+# well away from zero. Each builder takes the nine entries of R, row-major.
+_SHEPPERD = (
+    lambda r00, r01, r02, r10, r11, r12, r20, r21, r22: (
+        r21 - r12, r02 - r20, r10 - r01, 1.0 + r00 + r11 + r22),
+    lambda r00, r01, r02, r10, r11, r12, r20, r21, r22: (
+        1.0 + r00 - r11 - r22, r01 + r10, r02 + r20, r21 - r12),
+    lambda r00, r01, r02, r10, r11, r12, r20, r21, r22: (
+        r01 + r10, 1.0 - r00 + r11 - r22, r12 + r21, r02 - r20),
+    lambda r00, r01, r02, r10, r11, r12, r20, r21, r22: (
+        r02 + r20, r12 + r21, 1.0 - r00 - r11 + r22, r10 - r01),
+)
+
+
+def shepperd_kernel(xp, *r):
+    """Return the unit quaternion (either sign) of the rotation matrix ``R`` given row-major."""
+    case = xp.argmax((r[0] + r[4] + r[8], r[0], r[4], r[8]))
+    x, y, z, w = xp.choose(case, _SHEPPERD, r)
+    scale = 1.0 / xp.sqrt(x * x + y * y + z * z + w * w)
+    return x * scale, y * scale, z * scale, w * scale
+
+
+def _rotation_matrix_quaternion_kernel(xp, *r):
+    return canonical_kernel(xp, *shepperd_kernel(xp, *r))
+
+
+def _dcm_quaternion_kernel(xp, *c):
+    # Shepperd on C gives q' with R(q') = C = R(q)^T, so q = conj(q').
+    x, y, z, w = shepperd_kernel(xp, *c)
+    return canonical_kernel(xp, -x, -y, -z, w)
+
+
+def _orthonormality_kernel(xp, c00, c01, c02, c10, c11, c12, c20, c21, c22):
+    # max|C C^T - I| over the six distinct entries, and det C = r0 . (r1 x r2).
+    deviation = xp.maximum(
+        xp.maximum(xp.fabs(c00 * c00 + c01 * c01 + c02 * c02 - 1.0),
+                   xp.fabs(c10 * c10 + c11 * c11 + c12 * c12 - 1.0)),
+        xp.maximum(xp.fabs(c20 * c20 + c21 * c21 + c22 * c22 - 1.0),
+                   xp.maximum(xp.fabs(c00 * c10 + c01 * c11 + c02 * c12),
+                              xp.maximum(xp.fabs(c00 * c20 + c01 * c21 + c02 * c22),
+                                         xp.fabs(c10 * c20 + c11 * c21 + c12 * c22)))))
+    determinant = (c00 * (c11 * c22 - c12 * c21) - c01 * (c10 * c22 - c12 * c20)
+                   + c02 * (c10 * c21 - c11 * c20))
+    return deviation, determinant
+
+
+def _defects(deviation, determinant, tolerance, check_orthonormal=True):
+    """Why one matrix is not a rotation, or '' if it is."""
+    reasons = []
+    if check_orthonormal and not deviation <= tolerance:
+        reasons.append(f'not orthonormal: max|C C^T - I| = {deviation:.3g} > tolerance '
+                       f'{tolerance:g}')
+    if not determinant > 0.0:
+        reasons.append(f'det = {determinant:.6g}' + (
+            ' < 0: a reflection, not a rotation' if determinant < 0.0 else ': degenerate'))
+    return '; '.join(reasons)
+
+
+def checked_matrices(matrix, name='C', tolerance=ORTHONORMALITY_TOLERANCE,
+                     check_orthonormal=True):
+    """
+    Coerce ``matrix`` to one 3x3 or a batch of row-major entries; refuse non-rotations.
+
+    Returns ``(values, count)`` as :func:`_dispatch.rows`.
+
+    Raises
+    ------
+    NotARotationError
+        Non-finite entries, ``max|C C^T - I| > tolerance`` (unless ``check_orthonormal`` is
+        False), or ``det <= 0``; the message names the first offending matrix and its defect.
+
+    """
+    values, count = _dispatch.rows(matrix, _M, name)
+    if count is None:
+        # sum() is NaN or inf if any entry is (or if huge entries overflow: then the
+        # orthonormality check below refuses the matrix anyway).
+        if not math.isfinite(sum(values)) and not all(map(math.isfinite, values)):
+            raise NotARotationError(f'{name} has non-finite entries: {values}')
+        deviation, determinant = _orthonormality_kernel(MATH, *values)
+        if (deviation <= tolerance or not check_orthonormal) and determinant > 0.0:
+            return values, count
+        reasons = _defects(deviation, determinant, tolerance, check_orthonormal)
+        raise NotARotationError(f'{name} is not a rotation matrix: {reasons}')
+    with np.errstate(invalid='ignore', over='ignore'):  # non-finite rows are reported below
+        deviation, determinant = _dispatch.evaluate(_orthonormality_kernel, (values,), (1, 1),
+                                                    count)
+    finite = np.isfinite(values).all(axis=1)
+    bad = ~(finite & (determinant[:, 0] > 0.0))
+    if check_orthonormal:
+        bad |= ~(deviation[:, 0] <= tolerance)
+    if bad.any():
+        index = int(np.argmax(bad))
+        reasons = 'non-finite entries' if not finite[index] else _defects(
+            deviation[index, 0], determinant[index, 0], tolerance, check_orthonormal)
+        raise NotARotationError(f'{name}: {int(bad.sum())} of {count} matrices are not rotations '
+                                f'(first at index {index}: {reasons})')
+    return values, count
+
+
+def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
+    """
+    Check that ``C`` is a rotation matrix (DCM); optionally project it onto the rotations.
+
+    Parameters
+    ----------
+    C : array_like, shape (3, 3) or (N, 3, 3)
+        Also valid for ``R``: a matrix is a rotation iff its transpose is.
+    tolerance : float
+        Largest accepted ``max|C C^T - I|`` (dimensionless).
+    project : bool
+        If True, return the nearest rotation in the Frobenius norm (polar decomposition by SVD:
+        ``U V^T`` for ``C = U S V^T``) of every matrix instead of refusing non-orthonormal ones.
+        Matrices with ``det <= 0`` are still refused (their nearest rotation is not near).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3) or (N, 3, 3)
+        ``C`` as float64 (unchanged), or its projection.
+
+    Raises
+    ------
+    NotARotationError
+        Naming the defect: ``max|C C^T - I|`` and the tolerance, ``det < 0`` (a reflection),
+        ``det = 0`` or non-finite entries; for a batch, how many and the first index.
+
+    """
+    values, count = checked_matrices(C, 'C', tolerance, check_orthonormal=not project)
+    matrices = np.array(values).reshape(_M) if count is None else values.reshape(-1, 3, 3)
+    if not project:
+        return matrices
+    u, _, vt = np.linalg.svd(matrices)
+    return u @ vt
+
+
+def quaternion_to_rotation_matrix(q):
+    """
+    Rotation matrix ``R(q)``: body components to inertial components, ``v_I = R v_B``.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        ``(x, y, z, w)``, any non-zero norm (normalised).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3) or (N, 3, 3)
+
+    Raises
+    ------
+    ValueError
+        Zero or non-finite ``q``.
+
+    """
+    values, count = checked_quaternions(q)
+    if count is None:
+        return np.array(rotation_matrix_kernel(MATH, *values)).reshape(_M)
+    return _dispatch.evaluate(rotation_matrix_kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+
+
+def quaternion_to_dcm(q):
+    """
+    Direction cosine matrix ``C = R(q)^T``: inertial components to body components.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        ``(x, y, z, w)``, any non-zero norm (normalised).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3) or (N, 3, 3)
+
+    Raises
+    ------
+    ValueError
+        Zero or non-finite ``q``.
+
+    """
+    values, count = checked_quaternions(q)
+    if count is None:
+        return np.array(dcm_kernel(MATH, *values)).reshape(_M)
+    return _dispatch.evaluate(dcm_kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+
+
+def rotation_matrix_to_quaternion(R):
+    """
+    Convert a rotation matrix ``R`` to its quaternion (Shepperd's largest-component method).
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrix, orthonormal within :data:`ORTHONORMALITY_TOLERANCE`, ``det > 0``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,) or (N, 4)
+        ``(x, y, z, w)``, canonical sign (see :func:`quaternion_canonical`: ``w >= 0``).
+
+    Raises
+    ------
+    NotARotationError
+        ``R`` is not a rotation (see :func:`validate_dcm`; project it first if it is close).
+
+    """
+    values, count = checked_matrices(R, 'R')
+    if count is None:
+        return np.array(_rotation_matrix_quaternion_kernel(MATH, *values))
+    return _dispatch.evaluate(_rotation_matrix_quaternion_kernel, (values,), (4,), count)[0]
+
+
+def dcm_to_quaternion(C):
+    """
+    Convert a DCM to the quaternion ``q`` with ``C = R(q)^T`` (Shepperd's method).
+
+    Parameters
+    ----------
+    C : array_like, shape (3, 3) or (N, 3, 3)
+        Direction cosine matrix, orthonormal within :data:`ORTHONORMALITY_TOLERANCE`,
+        ``det > 0``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,) or (N, 4)
+        ``(x, y, z, w)``, canonical sign (``w >= 0``).
+
+    Raises
+    ------
+    NotARotationError
+        ``C`` is not a rotation (see :func:`validate_dcm`; project it first if it is close).
+
+    """
+    values, count = checked_matrices(C, 'C')
+    if count is None:
+        return np.array(_dcm_quaternion_kernel(MATH, *values))
+    return _dispatch.evaluate(_dcm_quaternion_kernel, (values,), (4,), count)[0]
+
+
+__all__ = ['NotARotationError', 'ORTHONORMALITY_TOLERANCE', 'quaternion_to_rotation_matrix',
+           'quaternion_to_dcm', 'dcm_to_quaternion', 'rotation_matrix_to_quaternion',
+           'validate_dcm']

@@ -1,0 +1,91 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Rotation vector ``a phi`` (axis times angle, rad): the exponential map of the quaternion.
+
+``q = (a sin(phi/2), cos(phi/2))`` with ``phi = |v|``, ``a = v / |v|``. Unlike axis-angle, the
+rotation vector is continuous through the identity (``v -> 2 epsilon`` as ``phi -> 0``), so it
+needs no regimes: only ``q -> -q`` is resolved (``w >= 0``, hence ``|v| <= pi``).
+
+"""
+
+from attitude_sim.rotations import _dispatch
+from attitude_sim.rotations._dispatch import MATH
+from attitude_sim.rotations.quaternion import checked_quaternions
+import numpy as np
+
+_V = (3,)
+_LONGEST = 1e150
+
+
+def _rotation_vector_kernel(xp, x, y, z, w):
+    sign = xp.where(w < 0.0, -1.0, 1.0)  # w >= 0, so phi <= pi
+    norm = xp.hypot(xp.hypot(x, y), z)
+    # a phi = epsilon phi / |epsilon|, phi = 2 atan2(|epsilon|, w); the identity maps to 0.
+    defined = norm > 0.0
+    scale = sign * xp.where(defined, 2.0 * xp.atan2(norm, w * sign), 0.0) / xp.where(
+        defined, norm, 1.0)
+    return x * scale + 0.0, y * scale + 0.0, z * scale + 0.0  # (+ 0.0: no -0.0)
+
+
+def _rotation_vector_quaternion_kernel(xp, vx, vy, vz):
+    angle = xp.hypot(xp.hypot(vx, vy), vz)
+    # sin(phi/2) / phi -> 1/2 as phi -> 0; the quotient itself is exact down to the smallest phi.
+    cosine, sine = xp.cos_sin(0.5 * angle)
+    scale = xp.where(angle > 0.0, sine / xp.where(angle > 0.0, angle, 1.0), 0.5)
+    return vx * scale, vy * scale, vz * scale, cosine
+
+
+def quaternion_to_rotation_vector(q):
+    """
+    Rotation vector ``a phi`` (``phi`` in [0, pi]) of a quaternion.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Any non-zero norm; ``q`` and ``-q`` give the same vector.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,) or (N, 3)
+        rad; continuous through the identity (no regime switch: ``a phi -> 2 epsilon``).
+
+    Raises
+    ------
+    ValueError
+        Zero or non-finite ``q``.
+
+    """
+    values, count = checked_quaternions(q)
+    if count is None:
+        return np.array(_rotation_vector_kernel(MATH, *values))
+    return _dispatch.evaluate(_rotation_vector_kernel, (values,), (3,), count)[0]
+
+
+def rotation_vector_to_quaternion(v):
+    """
+    Quaternion of the rotation vector ``v = a phi`` (the exponential map).
+
+    Parameters
+    ----------
+    v : array_like, shape (3,) or (N, 3)
+        rad; any length (``|v| > pi`` gives ``w < 0``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,) or (N, 4)
+        Unit ``(x, y, z, w)``; the zero vector gives the identity.
+
+    Raises
+    ------
+    ValueError
+        Non-finite ``v``, or entries of 1e150 rad or more (their squares would overflow).
+
+    """
+    values, count = _dispatch.finite_rows(v, _V, 'v')
+    if not np.all(np.abs(values) < _LONGEST):
+        raise ValueError(f'v has entries of {_LONGEST:g} rad or more: not a usable rotation')
+    return _dispatch.run(_rotation_vector_quaternion_kernel, ((values, count),), ((4,),))[0]
+
+
+__all__ = ['quaternion_to_rotation_vector', 'rotation_vector_to_quaternion']
