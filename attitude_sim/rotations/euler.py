@@ -140,16 +140,19 @@ def quaternion_euler_kernel(xp, seq, x, y, z, w):
 
 def _single_quaternion_to_euler(q, seq):
     """
-    Run :func:`quaternion_euler_kernel` on one float64 quaternion with native branches.
+    Run :func:`quaternion_euler_kernel` on one quaternion of floats with native branches.
 
     The per-sample fast path (nodes convert every published attitude): the same formulas
     without the layers of the general path and the backend's ``where`` calls (half the time).
-    Returns None for anything but one finite, safely-scaled float64 quaternion: the general path
-    then coerces the input or raises.
+    Returns None for anything but one finite, safely-scaled quaternion (a float64 array or a
+    tuple/list of Python floats): the general path then coerces the input or raises.
     """
-    if type(q) is not np.ndarray or q.shape != (4,) or q.dtype is not FLOAT64:
+    if type(q) is np.ndarray and q.shape == (4,) and q.dtype is FLOAT64:
+        x, y, z, w = q.tolist()
+    elif type(q) in (tuple, list) and len(q) == 4 and all(type(v) is float for v in q):
+        x, y, z, w = q  # a state tuple or message fields: no array needed
+    else:
         return None
-    x, y, z, w = q.tolist()
     if not SAFE_NORM[0] < math.hypot(x, y, z, w) < SAFE_NORM[1]:
         return None
     first, second, _, other, parity, proper, sign3 = seq
