@@ -1,0 +1,332 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+conversion_node: attitude streams converted between representations, stamp and frame kept.
+
+Conventions (those of ``INTERFACE.md``): quaternions ``(x, y, z, w)``, Hamilton, the body's
+orientation in the frame named by ``header.frame_id`` (``v_I = R(q) v_B``); angles in rad
+unless ``degrees`` says otherwise. Euler vectors on the topics hold the angles in *reverse*
+order of application: ``x`` = third rotation, ``y`` = second, ``z`` = first, so for 3-2-1
+``(x, y, z) = (roll, pitch, yaw)`` exactly as on ``attitude/euler``, and for 3-1-3
+``(omega, i, Omega)``.
+
+Topics (private, so ``-r __ns:=/x`` or ``-r __node:=...`` move them, and each can be remapped
+onto any orientation stream, e.g. ``-r ~/quaternion_in:=/attitude/quaternion``); reliable,
+volatile, outputs depth 10, inputs depth 1000 (see ``INPUT_QOS``); every output carries its
+input's ``header`` (stamp and frame_id) unchanged:
+
+- ``~/quaternion_in`` (QuaternionStamped) -> ``~/euler_out`` (Vector3Stamped) and
+  ``~/axis_angle_out`` (Vector3Stamped, the rotation vector ``a * phi``, ``phi`` in [0, pi]).
+- ``~/euler_in`` (Vector3Stamped) -> ``~/quaternion_out`` (QuaternionStamped).
+- ``~/imu_in`` (sensor_msgs/Imu) -> ``~/euler_out`` and ``~/euler_rates_out`` (Vector3Stamped:
+  the Euler-angle rates from the Imu's ``angular_velocity``, body rates, by eq. 31; same
+  reverse order).
+
+Parameters (both changeable at run time; a change applies from the next message)
+
+- ``sequence`` -- one of the 12 sequences ``'321'``, ``'313'``, ...; the integer ``313`` that
+  ``-p sequence:=313`` yields on a command line is accepted as the string ``'313'``.
+- ``degrees`` -- ``euler_out``, ``euler_in`` in deg and ``euler_rates_out`` in deg/s.
+  ``axis_angle_out`` stays in rad whatever ``degrees`` says: it is a vector whose length is
+  the angle, not a triple of angles, and rad is what every other tool reading it expects.
+
+Choices where the contract is silent
+
+- ``quaternion_out`` is unit with the canonical sign ``w >= 0``.
+- Input quaternions are normalised; one further than ``NORM_WARNING`` from unit norm is
+  converted with a throttled warning (it is likely a broken source). Zero or non-finite
+  quaternions and Euler vectors are dropped with a throttled warning.
+- Imu: ``orientation_covariance[0] == -1`` (REP 145: no orientation) skips the message
+  (throttled info). ``angular_velocity_covariance[0] == -1`` or a non-finite angular velocity
+  publishes ``euler_out`` but no rates for that message.
+- Singular attitudes (gimbal lock: the middle angle at +-90 deg for Tait-Bryan sequences, 0 or
+  180 deg for proper Euler ones): ``euler_out`` carries the contract's convention (third angle
+  0, the first carries the rotation) with a throttled warning; ``euler_rates_out`` publishes
+  nothing for that message (eq. 31 divides by zero there), with a throttled warning. No NaN
+  is ever published.
+
+The per-message path uses the rotations module's plain-float single-rotation path and one
+reused message object per output topic, and :func:`main` spins with rclpy's C++
+``EventsExecutor`` where available (see :func:`spin`): it keeps up with a 2 kHz stream (see
+``bench/bench_conversion_node.py``).
+"""
+
+import functools
+import math
+import sys
+
+from attitude_sim.ros_messages import all_finite, set_quaternion, set_vector3
+from attitude_sim.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
+                                    euler_to_quaternion, quaternion_canonical,
+                                    quaternion_to_euler, quaternion_to_rotation_vector)
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException, ParameterException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu
+
+NODE_NAME = 'attitude_converter'
+DEFAULT_SEQUENCE = '321'
+# Outputs: reliable, volatile, keep-last 10, as attitude_node's state topics: what
+# `ros2 bag record`, RViz and PlotJuggler ask by default.
+QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# Inputs: the same policies (so every publisher a depth-10 reader matches, this one matches)
+# but a deeper queue: depth is local to the reader, and at 2 kHz 10 messages are 5 ms, less
+# than one scheduling hiccup of a Python process (a plain rclpy echo loses a third of a 2 kHz
+# stream at depth 10 on a 2-core machine, none at depth 1000: bench/bench_conversion_node.py).
+INPUT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+# Input norms further than this from 1 are normalised with a warning; float32 sources and
+# typed values miss 1 by ~1e-7 and are normalised silently.
+NORM_WARNING = 1e-3
+WARN_THROTTLE_S = 2.0
+SINGULAR_THROTTLE_S = 10.0
+# The executor sleeps at most this long when idle before it checks for shutdown again.
+SPIN_WAKE_S = 0.25
+# REP 145: element 0 of a covariance = -1 means "this field holds no data".
+NO_DATA = -1.0
+
+
+class ConversionParameterError(ValueError):
+    """A start-up parameter value that cannot be used; ``str()`` is one line naming it."""
+
+
+def parameter_problem(name, value):
+    """Return why ``value`` is not valid for parameter ``name`` (None if it is, or not ours)."""
+    if name == 'sequence':
+        if isinstance(value, bool) or not isinstance(value, (str, int)) or \
+                str(value) not in EULER_SEQUENCES:
+            return (f"parameter 'sequence': unknown Euler sequence {value!r}; choose one of "
+                    f"{', '.join(sorted(EULER_SEQUENCES))}")
+    elif name == 'degrees' and not isinstance(value, bool):
+        return f"parameter 'degrees': expected true or false, got {value!r}"
+    return None
+
+
+class _Output:
+    """One output topic: its publisher and the one message object refilled for every input."""
+
+    __slots__ = ('publisher', 'message', 'body', 'fill')
+
+    def __init__(self, node, message_type, topic, field, fill):
+        self.publisher = node.create_publisher(message_type, topic, QOS)
+        self.message = message_type()
+        self.body = getattr(self.message, field)  # the nested Vector3/Quaternion, refilled
+        self.fill = fill
+
+    def publish(self, header, values):
+        # publish() serialises at once, so reusing the object is safe, and saves building a
+        # message (the largest cost after rclpy's own) per input.
+        self.message.header = header
+        self.fill(self.body, values)
+        self.publisher.publish(self.message)
+
+
+class ConversionNode(Node):
+    """Converts quaternion, Euler and Imu streams into the other representations."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        self._logger = self.get_logger()
+        # One validator for start-up and run time, registered before the declarations.
+        self._refusal = None
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self._declare('sequence', DEFAULT_SEQUENCE, ParameterDescriptor(
+            description='Euler sequence of euler_out, euler_in and euler_rates_out: one of '
+            + ', '.join(sorted(EULER_SEQUENCES)) + '; the topic vectors hold the angles in '
+            'reverse order (x = third rotation, z = first).',
+            additional_constraints='one of ' + ', '.join(sorted(EULER_SEQUENCES)),
+            # -p sequence:=313 arrives as an integer; the validator accepts it too.
+            dynamic_typing=True))
+        self._declare('degrees', False, ParameterDescriptor(
+            description='Euler angles in deg (euler_out, euler_in) and rates in deg/s '
+            '(euler_rates_out) instead of rad and rad/s; axis_angle_out stays in rad.'))
+        self._sequence = DEFAULT_SEQUENCE
+        self._to_user = self._from_user = 1.0
+        self._apply_parameters([self.get_parameter('sequence'), self.get_parameter('degrees')])
+        self.add_post_set_parameters_callback(self._apply_parameters)
+
+        self._euler_out = _Output(self, Vector3Stamped, '~/euler_out', 'vector', set_vector3)
+        self._axis_angle_out = _Output(self, Vector3Stamped, '~/axis_angle_out', 'vector',
+                                       set_vector3)
+        self._rates_out = _Output(self, Vector3Stamped, '~/euler_rates_out', 'vector',
+                                  set_vector3)
+        self._quaternion_out = _Output(self, QuaternionStamped, '~/quaternion_out',
+                                       'quaternion', set_quaternion)
+        for message_type, topic, convert in (
+                (QuaternionStamped, '~/quaternion_in', self._from_quaternion),
+                (Vector3Stamped, '~/euler_in', self._from_euler),
+                (Imu, '~/imu_in', self._from_imu)):
+            self.create_subscription(message_type, topic, functools.partial(
+                self._on_input, topic[2:], convert), INPUT_QOS)
+        self._logger.info(f'converting with sequence {self._sequence}, '
+                          f'{"degrees" if self._to_user != 1.0 else "radians"}')
+
+    # -- parameters ---------------------------------------------------------------------------
+    def _declare(self, name, default, descriptor):
+        try:
+            self.declare_parameter(name, default, descriptor)
+        except InvalidParameterValueException:
+            # rclpy's message wraps the reason in boilerplate; the validator kept it plain.
+            raise ConversionParameterError(self._refusal) from None
+
+    def _validate_parameters(self, parameters):
+        for parameter in parameters:
+            problem = parameter_problem(parameter.name, parameter.value)
+            if problem is not None:
+                self._refusal = problem
+                return SetParametersResult(successful=False, reason=problem)
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters):
+        for parameter in parameters:
+            if parameter.name == 'sequence':
+                self._sequence = str(parameter.value)
+            elif parameter.name == 'degrees':
+                self._to_user = math.degrees(1.0) if parameter.value else 1.0
+                self._from_user = math.radians(1.0) if parameter.value else 1.0
+
+    # -- the one path every input takes ---------------------------------------------------------
+    def _on_input(self, topic, convert, message):
+        """Convert ``message`` with ``convert`` and publish each ``(output, values)`` it gives."""
+        try:
+            results = convert(message)
+        except (ValueError, ArithmeticError) as error:
+            # Inputs are checked before conversion; this is the last line of "never dies on
+            # input" for a case nobody foresaw.
+            self._logger.error(f'{topic}: conversion failed ({error}); message dropped',
+                               throttle_duration_sec=WARN_THROTTLE_S)
+            return
+        header = message.header
+        for output, values in results:
+            output.publish(header, values)
+
+    def _unit_quaternion(self, quaternion, topic):
+        """Return the normalised ``(x, y, z, w)`` of a message field, or None to drop it."""
+        q = (quaternion.x, quaternion.y, quaternion.z, quaternion.w)
+        norm = math.hypot(*q)  # exact scaling inside: no underflow, overflow only past 1.8e308
+        if norm == math.inf and all_finite(q):
+            largest = max(abs(v) for v in q)
+            q = tuple(v / largest for v in q)
+            norm = math.hypot(*q)
+        if not (norm > 0.0 and math.isfinite(norm)):
+            self._logger.warning(f'{topic}: quaternion {q} is zero or not finite: dropped',
+                                 throttle_duration_sec=WARN_THROTTLE_S)
+            return None
+        if abs(norm - 1.0) > NORM_WARNING:
+            self._logger.warning(f'{topic}: quaternion of norm {norm:.6g}: normalised and '
+                                 'converted', throttle_duration_sec=WARN_THROTTLE_S)
+        return (q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm)
+
+    def _euler_angles(self, q, topic):
+        """Euler angles of ``q`` in digit order, rad; a singular attitude is logged."""
+        angles, singular = quaternion_to_euler(q, self._sequence, return_singular=True)
+        if singular:
+            self._logger.warning(
+                f'{topic}: gimbal lock in sequence {self._sequence} (middle angle '
+                f'{math.degrees(angles[1]):.6g} deg): third angle published as 0, the first '
+                'carries the rotation', throttle_duration_sec=SINGULAR_THROTTLE_S)
+        return angles
+
+    def _to_topic(self, values):
+        """Digit order (first rotation first) to the topic's x, y, z (third rotation first)."""
+        scale = self._to_user
+        return (values[2] * scale, values[1] * scale, values[0] * scale)
+
+    # -- the three conversions: each returns the (output, values) pairs to publish -------------
+    def _from_quaternion(self, message):
+        q = self._unit_quaternion(message.quaternion, 'quaternion_in')
+        if q is None:
+            return ()
+        return ((self._euler_out, self._to_topic(self._euler_angles(q, 'quaternion_in'))),
+                (self._axis_angle_out, quaternion_to_rotation_vector(q)))
+
+    def _from_euler(self, message):
+        vector = message.vector
+        scale = self._from_user
+        angles = (vector.z * scale, vector.y * scale, vector.x * scale)
+        if not all_finite(angles):
+            self._logger.warning(f'euler_in: non-finite angles {angles} dropped',
+                                 throttle_duration_sec=WARN_THROTTLE_S)
+            return ()
+        q = quaternion_canonical(euler_to_quaternion(angles, self._sequence))
+        return ((self._quaternion_out, q),)
+
+    def _from_imu(self, message):
+        if message.orientation_covariance[0] == NO_DATA:
+            self._logger.info('imu_in: orientation_covariance[0] = -1 (no orientation): '
+                              'message skipped', throttle_duration_sec=WARN_THROTTLE_S)
+            return ()
+        q = self._unit_quaternion(message.orientation, 'imu_in')
+        if q is None:
+            return ()
+        angles = self._euler_angles(q, 'imu_in')
+        euler = (self._euler_out, self._to_topic(angles))
+        if message.angular_velocity_covariance[0] == NO_DATA:
+            self._logger.info('imu_in: angular_velocity_covariance[0] = -1 (no rates): '
+                              'euler_out only', throttle_duration_sec=WARN_THROTTLE_S)
+            return (euler,)
+        velocity = message.angular_velocity
+        omega = (velocity.x, velocity.y, velocity.z)
+        if not all_finite(omega):
+            self._logger.warning(f'imu_in: non-finite angular_velocity {omega}: euler_out '
+                                 'only, no rates', throttle_duration_sec=WARN_THROTTLE_S)
+            return (euler,)
+        rates, singular = body_rates_to_euler_rates(angles, omega, self._sequence,
+                                                    return_singular=True)
+        if singular:
+            self._logger.warning(
+                f'imu_in: Euler-rate singularity of sequence {self._sequence} (middle angle '
+                f'{math.degrees(angles[1]):.6g} deg): no euler_rates_out for this message',
+                throttle_duration_sec=SINGULAR_THROTTLE_S)
+            return (euler,)
+        return euler, (self._rates_out, self._to_topic(rates))
+
+
+def spin(node):
+    """
+    Spin ``node`` until the context shuts down (Ctrl-C, ``rclpy.shutdown``).
+
+    With rclpy's C++ ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) where
+    this rclpy has it: it dispatches a message for about a fifth of the CPU of the Python
+    ``SingleThreadedExecutor``, which alone spends most of a core at 2 kHz. Its ``spin()``
+    (and ``spin_once()`` without a timeout) busy-waits and ignores SIGINT in rclpy 7.1.5, so it
+    is driven here by ``spin_once`` with a timeout, which sleeps when idle and raises
+    ``ExternalShutdownException`` on shutdown like the standard executor.
+    """
+    try:
+        from rclpy.experimental import EventsExecutor
+        executor = EventsExecutor(context=node.context)
+    except ImportError:
+        executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while node.context.ok():
+            executor.spin_once(timeout_sec=SPIN_WAKE_S)
+    finally:
+        executor.remove_node(node)
+
+
+def main(args=None):
+    """Run conversion_node; exit 2 with one line on a bad start-up parameter."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = ConversionNode()
+        spin(node)
+    except (ConversionParameterError, ParameterException) as error:
+        print(f'conversion_node: {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

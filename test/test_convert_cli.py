@@ -1,0 +1,210 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_convert as a user runs it: subprocesses, --json checked against scipy, bad input.
+
+scipy's ``Rotation`` is the oracle: ``as_matrix()`` is ``R`` (our ``C`` is its transpose),
+quaternions scalar-last, our intrinsic ``'321'`` its uppercase ``'ZYX'``.
+"""
+
+import json
+import math
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+from attitude_sim.rotations import EULER_SEQUENCES
+import numpy as np
+import pytest
+from ros_harness import EXECUTABLES
+from scipy.spatial.transform import Rotation
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+INSTALLED_SITE_PACKAGES = (ROOT / 'install' / 'attitude_sim' / 'lib' /
+                           f'python{sys.version_info.major}.{sys.version_info.minor}' /
+                           'site-packages')
+
+
+def run(*args, executable=None):
+    """Run the CLI (the source tree's module unless ``executable``); return the process."""
+    command = [str(executable)] if executable else [sys.executable, '-m',
+                                                    'attitude_sim.convert_cli']
+    # The source tree's module runs the sources; an installed script its own install.
+    first = INSTALLED_SITE_PACKAGES if executable else ROOT
+    env = {**os.environ, 'PYTHONPATH': os.pathsep.join(
+        [str(first), os.environ.get('PYTHONPATH', '')])}
+    return subprocess.run(command + [str(a) for a in args], capture_output=True, text=True,
+                          timeout=30, env=env)
+
+
+def convert(*args):
+    done = run(*args, '--json')
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def scipy_sequence(sequence):
+    return ''.join('XYZ'[int(digit) - 1] for digit in sequence)
+
+
+def assert_all_match(result, rotation, sequence='321', degrees=False):
+    """Every representation in ``result`` is ``rotation`` (scipy), by independent formulas."""
+    q = rotation.as_quat()
+    q = q * (1.0 if q[3] >= 0 else -1.0)
+    assert np.allclose(result['quaternion'], q, atol=1e-12)
+    assert np.allclose(result['euler_parameters']['epsilon'], q[:3], atol=1e-12)
+    assert result['euler_parameters']['eta'] == pytest.approx(q[3], abs=1e-12)
+    assert np.allclose(result['rotation_matrix'], rotation.as_matrix(), atol=1e-12)
+    assert np.allclose(result['dcm'], rotation.as_matrix().T, atol=1e-12)
+    for key, seq in (('euler', sequence), ('euler_321', '321')):
+        euler = result[key]
+        assert euler['sequence'] == seq and euler['degrees'] is degrees
+        assert np.allclose(euler['angles'], rotation.as_euler(scipy_sequence(seq), degrees),
+                           atol=1e-9)
+    axis_angle = result['axis_angle']
+    rotvec = rotation.as_rotvec()
+    angle = np.linalg.norm(rotvec)
+    assert axis_angle['regime'] == 'general'
+    assert axis_angle['angle'] == pytest.approx(math.degrees(angle) if degrees else angle,
+                                                abs=1e-9)
+    assert np.allclose(axis_angle['axis'], rotvec / angle, atol=1e-12)
+    assert np.allclose(result['rotation_vector'], rotvec, atol=1e-12)
+    assert result['warnings'] == []
+
+
+@pytest.mark.parametrize('sequence', sorted(EULER_SEQUENCES))
+def test_euler_input_of_every_sequence_matches_scipy(sequence):
+    rng = np.random.default_rng(int(sequence))
+    rotation = Rotation.random(random_state=rng)
+    angles = rotation.as_euler(scipy_sequence(sequence), degrees=True)
+    result = convert('euler', sequence, *angles, '--degrees')
+    # Without --sequence, `euler` holds the input's own sequence.
+    assert_all_match(result, rotation, sequence, degrees=True)
+
+
+def test_quaternion_dcm_and_axis_angle_inputs_match_scipy():
+    rotation = Rotation.from_rotvec([0.3, -1.1, 0.7])
+    q = rotation.as_quat()
+    assert_all_match(convert('quaternion', *q), rotation)
+    assert_all_match(convert('quaternion', *q, '--sequence', '231'), rotation, '231')
+    assert_all_match(convert('dcm', *rotation.as_matrix().T.ravel(), '--sequence', '313'),
+                     rotation, '313')
+    rotvec = rotation.as_rotvec()
+    angle = np.linalg.norm(rotvec)
+    assert_all_match(convert('axis-angle', *(rotvec / angle), math.degrees(angle), '--degrees'),
+                     rotation, degrees=True)
+
+
+def test_the_lecture_rotation_about_x_gives_its_dcm_in_text_and_json():
+    phi = 30.0
+    c, s = math.cos(math.radians(phi)), math.sin(math.radians(phi))
+    expected = [[1, 0, 0], [0, c, s], [0, -s, c]]
+    for args in (('axis-angle', 1, 0, 0, phi, '--degrees'), ('euler', 321, 0, 0, phi,
+                                                             '--degrees')):
+        assert np.allclose(convert(*args)['dcm'], expected, atol=1e-15), args
+    text = run('axis-angle', 1, 0, 0, phi, '--degrees').stdout.splitlines()
+    rows = text[text.index('DCM C = R^T (inertial -> body components):') + 1:][:3]
+    assert np.allclose([[float(v) for v in row.split()] for row in rows], expected, rtol=0,
+                       atol=1e-12)
+    assert rows[0].split() == ['1', '0', '0']  # plain numbers, round-off zeros shown as 0
+
+
+@pytest.mark.parametrize('axis', [(-1, -2, 2), (0, -1, 0), (0, 0, -5), (0, 3, -4)])
+def test_a_half_turn_recovers_its_axis_with_the_sign_rule(axis):
+    unit = np.array(axis, dtype=float) / np.linalg.norm(axis)
+    canonical = unit * np.sign(unit[np.flatnonzero(unit)[0]])  # first non-zero positive
+    dcm = 2.0 * np.outer(unit, unit) - np.eye(3)  # C = -I + 2 a a^T at phi = pi
+    for result in (convert('axis-angle', *axis, math.pi), convert('dcm', *dcm.ravel())):
+        axis_angle = result['axis_angle']
+        assert axis_angle['regime'] == 'pi'
+        assert axis_angle['angle'] == pytest.approx(math.pi, abs=1e-12)
+        assert np.allclose(axis_angle['axis'], canonical, atol=1e-12)
+        assert np.allclose(result['dcm'], dcm, atol=1e-12)
+
+
+def test_identity_names_the_zero_regime():
+    result = convert('quaternion', 0, 0, 0, 1)
+    assert result['axis_angle']['regime'] == 'zero' and result['axis_angle']['angle'] == 0.0
+    assert np.linalg.norm(result['axis_angle']['axis']) == pytest.approx(1.0)
+    assert result['dcm'] == [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    assert 'axis undefined' in run('quaternion', 0, 0, 0, 1).stdout
+
+
+def test_gimbal_lock_is_flagged_and_the_angles_still_give_the_rotation():
+    result = convert('euler', 321, 30, 90, 10, '--degrees')
+    yaw, pitch, roll = result['euler_321']['angles']
+    assert result['euler_321']['singular'] and roll == 0.0 and pitch == pytest.approx(90.0)
+    rebuilt = Rotation.from_euler('ZYX', [yaw, pitch, roll], degrees=True).as_matrix()
+    assert np.allclose(rebuilt.T, result['dcm'], atol=1e-12)  # matrices, not angles
+    assert any('gimbal lock' in w for w in result['warnings'])
+    assert 'gimbal lock' in run('euler', 321, 30, 90, 10, '--degrees').stdout
+
+
+def test_warnings_for_non_unit_quaternion_and_slightly_non_orthonormal_dcm():
+    result = convert('quaternion', 0, 0, 2, 0)
+    assert np.allclose(result['quaternion'], [0, 0, 1, 0])
+    assert any('normalised' in w for w in result['warnings'])
+    # Typed with three decimals: projected to the nearest rotation, with a warning.
+    result = convert('dcm', 1, 0, 0, 0, 0.866, 0.5, 0, -0.5, 0.866)
+    assert any('projected' in w for w in result['warnings'])
+    assert result['axis_angle']['angle'] == pytest.approx(math.radians(30), abs=1e-3)
+    assert np.allclose(np.array(result['dcm']) @ np.array(result['dcm']).T, np.eye(3),
+                       atol=1e-14)
+    # Negative numbers in scientific notation are values, not options.
+    result = convert('quaternion', '-1e-3', '-0', '-.5E-1', 1)
+    assert np.allclose(result['quaternion'], np.array([-1e-3, 0, -0.05, 1]) /
+                       math.hypot(1e-3, 0.05, 1), rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize('args, words', [
+    (('quaternion', 0, 0, 1), ('quaternion takes 4 values', 'got 3')),
+    (('quaternion', 0, 0, 'one', 1), ("'one' is not a number",)),
+    (('quaternion', 0, 0, 0, 0), ('zero quaternion',)),
+    (('quaternion', 'nan', 0, 0, 1), ('finite',)),
+    (('euler', 322, 1, 2, 3), ("unknown Euler sequence '322'",)),
+    (('euler', 321, 1, 2, 3, '--sequence', 'zyx'), ("unknown Euler sequence 'zyx'",)),
+    (('dcm', 1, 0, 0, 0, 1, 0, 0, 0, -1), ('det', 'reflection')),
+    (('dcm', 1, 0.1, 0, 0, 1, 0, 0, 0, 1), ('not orthonormal',)),
+    (('dcm', 1, 0, 0, 0, 1, 0, 0, 0), ('dcm takes 9 values',)),
+    (('axis-angle', 0, 0, 0, 1), ('zero axis',)),
+    (('rotor', 1, 2), ('invalid choice',)),
+    (('quaternion', 0, 0, 0, 1, '--frobnicate'), ('unrecognized arguments',)),
+    ((), ('KIND',)),
+])
+def test_bad_input_is_one_line_on_stderr_and_exit_2(args, words):
+    done = run(*args)
+    assert done.returncode == 2 and done.stdout == ''
+    lines = done.stderr.splitlines()
+    assert len(lines) == 1, done.stderr
+    assert lines[0].startswith('attitude_convert: error: ')
+    assert all(word in lines[0] for word in words), lines[0]
+
+
+def test_options_may_come_before_or_after_the_input_kind():
+    before = json.loads(run('--json', '--degrees', '--sequence', '313', 'euler', 321, 10, 20,
+                            30).stdout)
+    after = convert('euler', 321, 10, 20, 30, '--degrees', '--sequence', '313')
+    assert before == after and after['euler']['sequence'] == '313'
+    assert after['euler_321']['angles'] == pytest.approx([10, 20, 30])
+
+
+def test_help_shows_examples_and_the_json_keys():
+    done = run('--help')
+    assert done.returncode == 0
+    for text in ('examples:', 'euler 321', '--json keys', 'euler_321', 'exit status'):
+        assert text in done.stdout, text
+    sub = run('euler', '--help')
+    assert sub.returncode == 0 and '--degrees' in sub.stdout and '--sequence' in sub.stdout
+
+
+def test_the_installed_console_script_runs_without_a_ros_graph():
+    executable = EXECUTABLES / 'attitude_convert'
+    done = run('euler', 321, 90, 0, 0, '--degrees', '--json', executable=executable)
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert np.allclose(result['quaternion'], [0, 0, math.sqrt(0.5), math.sqrt(0.5)],
+                       atol=1e-15)
+    assert run('quaternion', 0, 0, 0, 0, executable=executable).returncode == 2
