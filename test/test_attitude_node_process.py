@@ -15,6 +15,7 @@ from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
+from rclpy.serialization import deserialize_message
 from ros_harness import (Collector, ROOT, ros_context, spin_until, stamp_ns, start_executable,
                          stop)
 from sensor_msgs.msg import Imu
@@ -80,14 +81,14 @@ def record_fast_run(sim_seconds):
     """
     Return the serialized outputs of one as-fast-as-possible run, started paused so none is missed.
 
-    A 10 kHz step and 20 Hz publishing keep the sample rate low enough for this Python
-    subscriber to take every message.
+    A 20 kHz step and 10 Hz publishing keep the sample rate (~200/s) low enough for this Python
+    subscriber to take every message even on a loaded machine.
     """
     topics = ['attitude/quaternion', 'attitude/euler', 'attitude/body_rates', 'attitude/imu',
               'attitude/angular_momentum']
     process = start_executable(
         'attitude_node', '-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
-        '-p', 'start_paused:=true', '-p', 'integration_step:=0.0001', '-p', 'publish_rate:=20.0',
+        '-p', 'start_paused:=true', '-p', 'integration_step:=0.00005', '-p', 'publish_rate:=10.0',
         '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]', '-p', 'inertia:=[4.0, 7.0, 9.0]')
     received = {topic: [] for topic in topics}
     try:
@@ -105,19 +106,21 @@ def record_fast_run(sim_seconds):
             time.sleep(0.5)  # let every subscription match before the first sample
             future = client.call_async(SetBool.Request(data=False))
             spin_until(executor, future.done, 10, 'resume')
-            samples = sim_seconds * 20 + 1
+            samples = sim_seconds * 10 + 1
             spin_until(executor, lambda: min(len(v) for v in received.values()) >= samples,
                        60, f'{samples} samples per topic')
     finally:
         stop(process)
-    return {topic: messages[:sim_seconds * 20 + 1] for topic, messages in received.items()}
+    return {topic: messages[:sim_seconds * 10 + 1] for topic, messages in received.items()}
 
 
 def test_as_fast_as_possible_runs_are_bit_identical():
     first, second = record_fast_run(20), record_fast_run(20)
     for topic in first:
         assert first[topic] == second[topic], topic
-    assert len(set(first['attitude/quaternion'])) == len(first['attitude/quaternion'])
+    stamps = [stamp_ns(deserialize_message(raw, QuaternionStamped))
+              for raw in first['attitude/quaternion']]
+    assert stamps == [k * 100_000_000 for k in range(201)]  # every sample, none lost
 
 
 def test_torque_flood_neither_crashes_nor_corrupts_the_state():

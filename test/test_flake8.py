@@ -13,7 +13,8 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8():
-    paths = [str(ROOT / p) for p in ('attitude_sim', 'test', 'bench', 'launch', 'setup.py')
-             if (ROOT / p).exists()]
+    # bench/*.py only: bench/.site holds the benchmark-only Basilisk install.
+    paths = [str(ROOT / p) for p in ('attitude_sim', 'test', 'launch', 'setup.py')
+             if (ROOT / p).exists()] + sorted(str(p) for p in (ROOT / 'bench').glob('*.py'))
     rc, errors = main_with_errors(argv=paths)
     assert rc == 0, 'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)

@@ -13,5 +13,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.linter
 @pytest.mark.pep257
 def test_pep257():
-    rc = main(argv=[str(ROOT / 'attitude_sim'), str(ROOT / 'test'), str(ROOT / 'bench')])
+    # bench/*.py only: bench/.site holds the benchmark-only Basilisk install.
+    rc = main(argv=[str(ROOT / 'attitude_sim'), str(ROOT / 'test')] +
+              sorted(str(p) for p in (ROOT / 'bench').glob('*.py')))
     assert rc == 0, 'Found code style errors / warnings'
