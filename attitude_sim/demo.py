@@ -1,0 +1,379 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_demo: the main job end to end: a closed-loop slew, recorded and plotted.
+
+What it does, in order:
+
+1. records every topic of the graph (:data:`attitude_sim.recorder.DEFAULT_TOPICS`) into
+   ``<output-dir>/demo_<date-time>/bag`` (rosbag2, mcap), logged in simulation time;
+2. starts the installed executables as subprocesses (their logs go next to the bag):
+   ``attitude_node`` with the installed ``config/attitude_sim.yaml`` (the 6U CubeSat: tip-off
+   tumble, 2 mN m per axis, 0.5 s torque timeout) overridden to run as fast as possible with
+   ``/clock`` (``real_time_factor:=0.0 publish_clock:=true``), to publish at
+   :data:`DEFAULT_PUBLISH_RATE` Hz and to start paused; ``slew_controller``
+   (``use_sim_time``) with the same file (its ``/**`` section gives ``inertia`` and
+   ``max_torque``) and the target; ``conversion_node``
+   (``use_sim_time``) with ``~/quaternion_in:=/attitude/quaternion`` (the demo runs on without
+   it, with a warning, when it is not installed or dies);
+3. once every subscription has matched its publishers, un-pauses the plant, so the bag holds
+   the run from t = 0 without a gap;
+4. stops when the slew has settled (pointing error below :data:`SETTLED_ERROR_DEG` and body
+   rates below :data:`SETTLED_RATE_DEG_S` for :data:`SETTLED_HOLD_S` of simulation time), or
+   when the simulation-time or wall-time limit passes: pauses the plant, lets the recorder
+   drain, closes the bag, stops the processes;
+5. writes ``plot.png`` next to the bag and prints where both are, the settling time (the
+   simulation time from which the slew stayed inside the band) and the final pointing error.
+
+Exit status 0 when the slew settled, 1 when it did not (or a process failed), 2 for bad
+arguments. ``ROS_DOMAIN_ID`` and discovery settings are the caller's.
+
+Why 10 Hz and not the file's 50 Hz: nothing in a ROS graph slows a publisher down for its
+readers, and as fast as possible the plant's pace is set by its own CPU only. The Python readers
+(controller, converter, this recorder) take 0.04 to 0.5 ms per message; at 50 Hz they fall
+behind (measured on 2 cores: the controller acting on states seconds old, the plant's 0.5 s
+torque timeout zeroing its commands, and gaps in the bag once a reader fell more than the
+plant's writer history of 10 samples behind, since reliable delivery gives up there). At 10 Hz
+(still 50 samples per closed-loop time constant 1/wn) the graph keeps up and a 55 s slew runs in
+about 2 s, also with both cores busy with other work. ``--real-time-factor`` paces the plant
+instead (10: every state is answered, about 6 s).
+"""
+
+import argparse
+from datetime import datetime
+import math
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
+from attitude_sim.plot import plot_bag, PlotError
+from attitude_sim.recorder import BagRecorder
+from attitude_sim.ros_messages import nanoseconds_from_stamp, vector3_values
+from geometry_msgs.msg import Vector3Stamped
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.parameter import Parameter
+from std_srvs.srv import SetBool
+
+PACKAGE = 'attitude_sim'
+#: Default target: 3-2-1 Euler angles (roll, pitch, yaw), deg, from the identity start.
+DEFAULT_TARGET_DEG = (30.0, -20.0, 60.0)
+SETTLED_ERROR_DEG = 0.1
+SETTLED_RATE_DEG_S = 0.01
+SETTLED_HOLD_S = 5.0
+DEFAULT_SIM_LIMIT_S = 300.0
+#: Plant pace (0 = as fast as possible) and samples per simulated second (see the module
+#: docstring for why 10 Hz).
+DEFAULT_REAL_TIME_FACTOR = 0.0
+DEFAULT_PUBLISH_RATE = 10.0
+DEFAULT_WALL_LIMIT_S = 50.0
+#: Wall time allowed for the processes to start and discover each other, s.
+STARTUP_TIMEOUT_S = 20.0
+#: The recorder's own subscriptions report their matches, the other processes' only show in
+#: the graph, which can run ahead of their DDS matches: wait this long (wall s) before the
+#: first sample is published.
+MATCH_MARGIN_S = 1.0
+#: The recorder has drained when nothing arrived for this long (wall s) after the pause.
+DRAIN_QUIET_S = 0.5
+DRAIN_LIMIT_S = 10.0
+#: A child that has not exited this long (wall s) after SIGINT is killed.
+STOP_TIMEOUT_S = 5.0
+PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
+                '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
+
+
+class SettlingMonitor:
+    """
+    Decides when a slew has settled, from a stream of (time, error, rate) samples.
+
+    Parameters
+    ----------
+    error_limit : float
+        Pointing error band, rad.
+    rate_limit : float
+        Body-rate band, rad/s.
+    hold : float
+        How long both must stay inside, s of simulation time.
+
+    """
+
+    def __init__(self, error_limit, rate_limit, hold):
+        self._error_limit, self._rate_limit, self._hold = error_limit, rate_limit, hold
+        self.inside_since = None  # start of the current stretch inside the band, s
+        self.last_time = None
+        self.last_error = None
+
+    def update(self, time_s, error, rate):
+        """Add one sample (s, rad, rad/s); return True once the slew has settled."""
+        self.last_time, self.last_error = time_s, error
+        if error < self._error_limit and rate < self._rate_limit:
+            if self.inside_since is None:
+                self.inside_since = time_s
+        else:
+            self.inside_since = None
+        return self.settled
+
+    @property
+    def settled(self):
+        """Return True when the samples have stayed inside the band for ``hold``."""
+        return self.inside_since is not None and \
+            self.last_time - self.inside_since >= self._hold
+
+
+def _arguments(argv):
+    parser = argparse.ArgumentParser(
+        prog='attitude_demo', description='Closed-loop slew of the attitude_sim plant, '
+        'recorded into a rosbag2 bag and plotted.')
+    parser.add_argument('--target-degrees', nargs=3, type=float, default=DEFAULT_TARGET_DEG,
+                        metavar=('ROLL', 'PITCH', 'YAW'),
+                        help='target 3-2-1 Euler angles in degrees (default: %(default)s)')
+    parser.add_argument('--output-dir', type=Path, default=Path('out'),
+                        help='runs go into OUTPUT_DIR/demo_<date-time>/ (default: out)')
+    parser.add_argument('--natural-frequency', type=float, default=None,
+                        help="controller wn, rad/s (default: the controller's)")
+    parser.add_argument('--real-time-factor', type=float, default=DEFAULT_REAL_TIME_FACTOR,
+                        help='plant pace, simulated s per wall s; 0 = as fast as possible '
+                             '(default: %(default)s)')
+    parser.add_argument('--publish-rate', type=float, default=DEFAULT_PUBLISH_RATE,
+                        help='plant samples per simulated s, Hz (default: %(default)s)')
+    parser.add_argument('--sim-limit', type=float, default=DEFAULT_SIM_LIMIT_S,
+                        help='give up after this much simulation time, s (default: '
+                             '%(default)s)')
+    parser.add_argument('--wall-limit', type=float, default=DEFAULT_WALL_LIMIT_S,
+                        help='give up after this much wall time, s (default: %(default)s)')
+    return parser.parse_args(argv)
+
+
+def _run_directory(output_dir):
+    stem = output_dir / datetime.now().strftime('demo_%Y%m%d-%H%M%S')
+    run, number = stem, 1
+    while run.exists():
+        number += 1
+        run = stem.with_name(f'{stem.name}_{number}')
+    run.mkdir(parents=True)
+    return run
+
+
+def _ros_list(values):
+    return '[' + ', '.join(repr(float(v)) for v in values) + ']'
+
+
+class Demo:
+    """The demo's ROS side: recorder, monitor, child processes; see the module docstring."""
+
+    def __init__(self, options, run_dir):
+        self.options = options
+        self.run_dir = run_dir
+        self.processes = {}
+        self.monitor = SettlingMonitor(math.radians(SETTLED_ERROR_DEG),
+                                       math.radians(SETTLED_RATE_DEG_S), SETTLED_HOLD_S)
+        self.node = rclpy.create_node('attitude_demo', parameter_overrides=[
+            Parameter('use_sim_time', value=True)])
+        # The demo process records every message of the graph; rclpy's C++ events executor
+        # costs about 40 us per message here against 160 us for SingleThreadedExecutor.
+        self.executor = EventsExecutor()
+        self.executor.add_node(self.node)
+        self.recorder = BagRecorder(self.node, run_dir / 'bag')
+        self._rate = math.inf
+        self.node.create_subscription(Vector3Stamped, '/attitude/body_rates', self._on_rates, 10)
+        self.node.create_subscription(Vector3Stamped, '/slew/error', self._on_error, 10)
+        self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
+
+    # -- processes ----------------------------------------------------------------------------
+    def start_processes(self):
+        """Start plant, controller and converter; return the names of those started."""
+        params = Path(get_package_share_directory(PACKAGE)) / 'config' / 'attitude_sim.yaml'
+        plant = ['-p', f'real_time_factor:={self.options.real_time_factor!r}',
+                 '-p', f'publish_rate:={self.options.publish_rate!r}',
+                 '-p', 'publish_clock:=true', '-p', 'start_paused:=true']
+        controller = ['-p', 'use_sim_time:=true', '-p', 'target_euler_321:=' + _ros_list(
+            math.radians(v) for v in self.options.target_degrees)]
+        if self.options.natural_frequency is not None:
+            controller += ['-p', f'natural_frequency:={self.options.natural_frequency!r}']
+        converter = ['-p', 'use_sim_time:=true', '-r', '~/quaternion_in:=/attitude/quaternion']
+        for name, arguments in (('attitude_node', plant), ('slew_controller', controller),
+                                ('conversion_node', converter)):
+            executable = Path(get_package_prefix(PACKAGE)) / 'lib' / PACKAGE / name
+            if not executable.is_file():
+                self._warn(f'{executable} is not installed; running without it')
+                continue
+            log = (self.run_dir / f'{name}.log').open('w')
+            self.processes[name] = (subprocess.Popen(
+                [str(executable), '--ros-args', '--params-file', str(params), *arguments],
+                stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL), log)
+
+    def failed_process(self, optional=('conversion_node',)):
+        """Return the name of a required process that has exited (or None); drop optional ones."""
+        for name, (process, log) in list(self.processes.items()):
+            if process.poll() is not None:
+                if name not in optional:
+                    return name
+                self._warn(f'{name} exited with status {process.returncode}; running without '
+                           f'it (see {self.run_dir / (name + ".log")})')
+                log.close()
+                del self.processes[name]
+        return None
+
+    def stop_processes(self):
+        """SIGINT every child at once (they shut down in parallel); kill any that hangs."""
+        for process, _ in self.processes.values():
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + STOP_TIMEOUT_S
+        for name, (process, log) in list(self.processes.items()):
+            try:
+                process.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                self._warn(f'{name} ignored SIGINT for {STOP_TIMEOUT_S:g} s; killed')
+                process.kill()
+                process.wait()
+            log.close()
+            del self.processes[name]
+
+    # -- graph --------------------------------------------------------------------------------
+    def _subscribers(self, topic):
+        return {info.node_name for info in self.node.get_subscriptions_info_by_topic(topic)}
+
+    def graph_ready(self):
+        """Return True when the plant, controller and converter are all connected."""
+        node = self.node
+        if not self.recorder.matched(PLANT_TOPICS):
+            return False
+        if 'slew_controller' in self.processes and not (
+                node.count_publishers('/torque') and
+                'attitude_dynamics' in self._subscribers('/torque') and
+                {'slew_controller'} <= self._subscribers('/attitude/quaternion') and
+                {'slew_controller'} <= self._subscribers('/attitude/body_rates')):
+            return False
+        if 'conversion_node' in self.processes and \
+                'attitude_converter' not in self._subscribers('/attitude/quaternion'):
+            return False
+        return self.pause.service_is_ready()
+
+    def spin_until(self, predicate, timeout_s):
+        """Spin until ``predicate()``; False on timeout or when a required process died."""
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if time.monotonic() > deadline or self.failed_process() is not None:
+                return False
+            self.executor.spin_once(timeout_sec=0.01)
+        return True
+
+    def set_paused(self, paused):
+        """Pause or resume the plant; True when it answered."""
+        future = self.pause.call_async(SetBool.Request(data=paused))
+        self.executor.spin_until_future_complete(future, timeout_sec=5.0)
+        return future.done() and future.result() is not None and future.result().success
+
+    def drain(self):
+        """Spin until the recorder has received nothing for :data:`DRAIN_QUIET_S`."""
+        last_count, quiet_since = -1, time.monotonic()
+        give_up = quiet_since + DRAIN_LIMIT_S  # a plant that never paused must not hang us
+        while time.monotonic() - quiet_since < DRAIN_QUIET_S and time.monotonic() < give_up:
+            count = sum(self.recorder.counts.values())
+            if count != last_count:
+                last_count, quiet_since = count, time.monotonic()
+            self.executor.spin_once(timeout_sec=0.05)
+
+    # -- monitoring ---------------------------------------------------------------------------
+    def _on_rates(self, message):
+        self._rate = math.sqrt(sum(v * v for v in vector3_values(message.vector)))
+
+    def _on_error(self, message):
+        # The controller publishes an error per state; the rates are the latest received
+        # (the same state's or the one before): enough for a band held for seconds.
+        error = math.sqrt(sum(v * v for v in vector3_values(message.vector)))
+        self.monitor.update(nanoseconds_from_stamp(message.header.stamp) * 1e-9, error,
+                            self._rate)
+
+    def sim_time_s(self):
+        """Return the simulation time now (the latest /clock), s."""
+        return self.node.get_clock().now().nanoseconds * 1e-9
+
+    def _warn(self, text):
+        self.node.get_logger().warning(text)
+
+
+def run(options):
+    """Run the demo with parsed ``options``; return the exit status."""
+    run_dir = _run_directory(options.output_dir)
+    phases = {}  # phase name -> wall seconds, for the report
+    mark = time.monotonic()
+    demo = Demo(options, run_dir)
+    try:
+        demo.start_processes()
+        if not demo.spin_until(demo.graph_ready, STARTUP_TIMEOUT_S):
+            failed = demo.failed_process()
+            print(f'attitude_demo: the graph did not come up in {STARTUP_TIMEOUT_S:g} s'
+                  + (f' ({failed} exited; see {run_dir / (failed + ".log")})' if failed else ''),
+                  file=sys.stderr)
+            return 1
+        time.sleep(MATCH_MARGIN_S)
+        if not demo.set_paused(False):
+            print('attitude_demo: the plant did not start (~/pause false failed)',
+                  file=sys.stderr)
+            return 1
+        phases['start-up'], mark = time.monotonic() - mark, time.monotonic()
+        deadline = mark + options.wall_limit
+        demo.spin_until(lambda: demo.monitor.settled or demo.sim_time_s() >= options.sim_limit
+                        or time.monotonic() > deadline, options.wall_limit)
+        failed = demo.failed_process()
+        simulated = demo.sim_time_s()
+        demo.set_paused(True)
+        phases['run'], mark = time.monotonic() - mark, time.monotonic()
+        demo.drain()
+        demo.recorder.close()
+        demo.stop_processes()
+        phases['stop'], mark = time.monotonic() - mark, time.monotonic()
+        _report(demo, run_dir, failed, options, simulated)
+        phases['plot'] = time.monotonic() - mark
+        print('  wall time: ' + ', '.join(f'{name} {seconds:.1f} s'
+                                          for name, seconds in phases.items()) +
+              f' for {simulated:.1f} s simulated')
+        return 0 if demo.monitor.settled else 1
+    finally:
+        demo.recorder.close()
+        demo.stop_processes()
+        demo.node.destroy_node()
+
+
+def _report(demo, run_dir, failed, options, simulated):
+    monitor = demo.monitor
+    final = math.degrees(monitor.last_error) if monitor.last_error is not None else math.nan
+    if monitor.settled:
+        print(f'attitude_demo: slew to roll/pitch/yaw {tuple(options.target_degrees)} deg '
+              f'settled at t = {monitor.inside_since:.2f} s (simulation time); final pointing '
+              f'error {final:.4f} deg')
+    else:
+        reason = f'{failed} exited' if failed else 'limit reached'
+        print(f'attitude_demo: NOT settled ({reason}) after {simulated:.2f} s of simulation '
+              f'time; final pointing error {final:.4f} deg')
+    counts = demo.recorder.counts
+    print(f'  bag:  {run_dir / "bag"}  ({sum(counts.values())} messages on {len(counts)} '
+          'topics)')
+    try:
+        print(f'  plot: {plot_bag(run_dir / "bag", run_dir / "plot.png")}')
+    except PlotError as error:
+        print(f'  plot: not written: {error}')
+    print(f'  logs: {run_dir}/*.log')
+
+
+def main(args=None):
+    """Entry point of ``attitude_demo``."""
+    options = _arguments(sys.argv[1:] if args is None else args)
+    rclpy.init()
+    try:
+        return run(options)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        print('attitude_demo: interrupted', file=sys.stderr)
+        return 1
+    finally:
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    sys.exit(main())

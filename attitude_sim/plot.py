@@ -1,0 +1,214 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_plot: one PNG of an attitude_sim run from any rosbag2 bag (mcap or sqlite3).
+
+``attitude_plot BAG [-o OUT.png] [--namespace /sat1]`` reads the bag with
+``rosbags.highlevel.AnyReader`` (a bag from ``attitude_record``, ``attitude_demo`` or
+``ros2 bag record``) and draws, against the header stamps in seconds:
+
+- the quaternion ``(x, y, z, w)``, the 3-2-1 Euler angles (deg) and the body rates (deg/s),
+- the torque command (mN m, held between commands, as the plant applies it), if recorded,
+- ``|H|`` (from ``attitude/angular_momentum``) and the kinetic energy (from the plant's
+  ``/diagnostics``, if recorded),
+- the controller's pointing error ``|slew/error|`` (deg, log scale), if recorded.
+
+The plant's topics are found by suffix (``<namespace>/attitude/quaternion`` ...): a bag with one
+plant in any namespace needs no option; with several, ``--namespace`` picks one. A bag without
+the plant topics is refused with one message naming what is missing, exit status 2. Headless:
+matplotlib draws with Agg and no pyplot state, so the module also works as a library
+(:func:`plot_bag`).
+"""
+
+import argparse
+import math
+from pathlib import Path
+import sys
+
+from matplotlib.figure import Figure
+from rosbags.highlevel import AnyReader, AnyReaderError
+from rosbags.typesys import get_typestore, Stores
+
+#: Plant topics every plot needs, relative to the plant's namespace.
+REQUIRED = ('attitude/quaternion', 'attitude/euler', 'attitude/body_rates',
+            'attitude/angular_momentum')
+#: Drawn when present.
+OPTIONAL = ('torque', 'slew/error')
+DIAGNOSTICS = '/diagnostics'
+#: Stamps later than this (s) are wall-clock stamps: the axis then starts at the first sample.
+WALL_CLOCK_STAMP_S = 86400.0
+
+
+class PlotError(Exception):
+    """A bag that cannot be plotted; ``str()`` is the one-line reason."""
+
+
+def _namespace(topics, namespace):
+    suffix = '/' + REQUIRED[0]
+    if namespace is not None:
+        return '/' + namespace.strip('/') if namespace.strip('/') else ''
+    found = sorted(topic[:-len(suffix)] for topic in topics if topic.endswith(suffix))
+    if len(found) > 1:
+        raise PlotError(f'several plants in the bag ({", ".join(n or "/" for n in found)}); '
+                        'choose one with --namespace')
+    return found[0] if found else ''
+
+
+def _stamp_s(message):
+    return message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+
+
+def read_series(bag, namespace=None):
+    """
+    Read the plant's series from ``bag``.
+
+    Returns
+    -------
+    dict
+        ``'namespace'``, and per relative topic name (plus ``'kinetic_energy'``) a pair
+        ``(times, rows)`` of lists: stamps in s and the values of each message.
+
+    """
+    bag = Path(bag)
+    try:
+        reader = AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY))
+        reader.open()
+    except (AnyReaderError, OSError, ValueError) as error:
+        raise PlotError(f'cannot read {bag} as a rosbag2 bag: {error}') from None
+    try:
+        topics = {connection.topic for connection in reader.connections}
+        namespace = _namespace(topics, namespace)
+        wanted = {namespace + '/' + name: name for name in REQUIRED + OPTIONAL}
+        wanted[DIAGNOSTICS] = DIAGNOSTICS
+        missing = [topic for topic, name in wanted.items() if name in REQUIRED and
+                   topic not in topics]
+        if missing:
+            raise PlotError(f'{bag} lacks the attitude_sim plant topics {", ".join(missing)} '
+                            f'(topics in the bag: {", ".join(sorted(topics)) or "none"})')
+        series = {name: ([], []) for name in wanted.values()}
+        series['kinetic_energy'] = ([], [])
+        connections = [c for c in reader.connections if c.topic in wanted]
+        for connection, _, data in reader.messages(connections=connections):
+            name = wanted[connection.topic]
+            message = reader.deserialize(data, connection.msgtype)
+            if name == DIAGNOSTICS:
+                _read_energy(message, namespace, series['kinetic_energy'])
+                continue
+            times, rows = series[name]
+            times.append(_stamp_s(message))
+            if name == 'attitude/quaternion':
+                q = message.quaternion
+                rows.append((q.x, q.y, q.z, q.w))
+            else:
+                v = message.vector
+                rows.append((v.x, v.y, v.z))
+    finally:
+        reader.close()
+    series['namespace'] = namespace
+    return series
+
+
+def _read_energy(message, namespace, into):
+    """Kinetic energy from the plant's diagnostics status of ``namespace`` (if any)."""
+    for status in message.status:
+        values = {item.key: item.value for item in status.values}
+        # hardware_id is the plant's fully qualified node name: /<namespace>/<node>.
+        if 'kinetic_energy_J' in values and status.hardware_id.rpartition('/')[0] == namespace:
+            into[0].append(_stamp_s(message))
+            into[1].append((float(values['kinetic_energy_J']),))
+
+
+def _draw(axes, series, columns, labels, scale=1.0, **style):
+    times, rows = series
+    for column, label in zip(columns, labels):
+        axes.plot(times, [row[column] * scale for row in rows], label=label, **style)
+    axes.legend(loc='upper right', fontsize='small')
+    axes.grid(True, alpha=0.3)
+
+
+def _absent(axes, text):
+    axes.text(0.5, 0.5, text, ha='center', va='center', transform=axes.transAxes,
+              color='grey')
+
+
+def plot_bag(bag, output, namespace=None):
+    """
+    Draw the run in ``bag`` into the PNG ``output``; return the output path.
+
+    Raises :class:`PlotError` for a bag that cannot be read or lacks the plant topics.
+    """
+    series = read_series(bag, namespace)
+    first = series['attitude/quaternion'][0][0] if series['attitude/quaternion'][0] else 0.0
+    offset = first if first > WALL_CLOCK_STAMP_S else 0.0
+    for name, value in series.items():
+        if name != 'namespace':
+            value[0][:] = [t - offset for t in value[0]]
+    degrees = math.degrees(1.0)
+
+    figure = Figure(figsize=(13, 10), layout='constrained')
+    grid = figure.subplots(3, 2, sharex=True)
+    (quaternion, euler), (rates, torque), (energy, error) = grid
+    name = '/'.join(Path(bag).resolve().parts[-2:])  # `demo_<date-time>/bag`, not just `bag`
+    figure.suptitle(f'{name}: attitude_sim plant {series["namespace"] or "/"}')
+    quaternion.set_title('attitude quaternion (body in inertial)')
+    _draw(quaternion, series['attitude/quaternion'], range(4), 'xyzw')
+    euler.set_title('3-2-1 Euler angles (deg)')
+    _draw(euler, series['attitude/euler'], range(3), ('roll', 'pitch', 'yaw'), degrees)
+    rates.set_title('body rates (deg/s)')
+    _draw(rates, series['attitude/body_rates'], range(3), ('x', 'y', 'z'), degrees)
+    torque.set_title('torque command, body axes (mN m)')
+    if series['torque'][0]:
+        _draw(torque, series['torque'], range(3), ('x', 'y', 'z'), 1e3, drawstyle='steps-post')
+    else:
+        _absent(torque, 'no torque commands recorded')
+    energy.set_title('angular momentum |H| (N m s) and kinetic energy (J)')
+    times, rows = series['attitude/angular_momentum']
+    lines = energy.plot(times, [math.sqrt(sum(v * v for v in row)) for row in rows],
+                        label='|H|')
+    energy.grid(True, alpha=0.3)
+    if series['kinetic_energy'][0]:
+        twin = energy.twinx()  # J and N m s differ by orders of magnitude: two y axes
+        times, rows = series['kinetic_energy']
+        lines += twin.plot(times, [row[0] for row in rows], color='tab:red', marker='.',
+                           label='kinetic energy (right axis)')
+        twin.set_ylabel('J')
+    energy.legend(handles=lines, loc='upper right', fontsize='small')
+    error.set_title('pointing error |slew/error| (deg)')
+    times, rows = series['slew/error']
+    if times:
+        error.semilogy(times, [max(math.sqrt(sum(v * v for v in row)) * degrees, 1e-9)
+                               for row in rows])
+        error.axhline(0.1, color='grey', linestyle='--', linewidth=0.8)
+        error.grid(True, which='both', alpha=0.3)
+    else:
+        _absent(error, 'no controller error recorded')
+    label = 'time since first sample (s)' if offset else 'header stamp (s)'
+    for axes in grid[-1]:
+        axes.set_xlabel(label)
+    output = Path(output)
+    figure.savefig(output, dpi=100)
+    return output
+
+
+def main(args=None):
+    """Write the PNG and print its path; exit 2 with one line for a bag it cannot plot."""
+    parser = argparse.ArgumentParser(
+        prog='attitude_plot', description='Plot an attitude_sim run from a rosbag2 bag.',
+        epilog='Example: attitude_plot out/demo_20260101-120000/bag -o slew.png')
+    parser.add_argument('bag', type=Path, help='rosbag2 bag directory (mcap or sqlite3)')
+    parser.add_argument('-o', '--output', type=Path,
+                        help='PNG to write (default: BAG.png next to the bag)')
+    parser.add_argument('--namespace', help="the plant's namespace (default: auto-detect)")
+    options = parser.parse_args(args)
+    bag = options.bag if options.bag.name else options.bag.resolve()  # `.` has no name
+    output = options.output or bag.with_suffix('.png')
+    try:
+        print(plot_bag(bag, output, options.namespace))
+    except PlotError as error:
+        print(f'attitude_plot: {error}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

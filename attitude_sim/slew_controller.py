@@ -1,0 +1,254 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+slew_controller: a reference attitude controller node closing the loop around attitude_node.
+
+A thin ROS shell around :class:`attitude_sim.control.SlewController` (the control law, its
+gains and their meaning are documented there). Start it next to the plant::
+
+    ros2 run attitude_sim slew_controller --ros-args \
+        -p inertia:="[0.185, 0.144, 0.061]" -p max_torque:=0.002 \
+        -p target_euler_321:="[0.5236, -0.3491, 1.0472]"
+
+Subscribes ``attitude/quaternion`` (``QuaternionStamped``) and ``attitude/body_rates``
+(``Vector3Stamped``) and pairs them by stamp; for every complete state it publishes
+
+- ``torque`` (``Vector3Stamped``, N m, frame_id '' = body axes), stamped with the state's stamp,
+- ``slew/error`` (``Vector3Stamped``, rad, body axes, frame_id of the body rates): the error
+  rotation vector from the target to the body attitude; its norm is the pointing error,
+
+and logs the pointing error in degrees every few seconds. A user writing their own controller
+replaces :meth:`SlewControllerNode._on_state` and keeps the rest.
+
+Parameters: ``inertia`` (as the plant's), ``target_quaternion`` ``(x, y, z, w)`` or
+``target_euler_321`` ``(roll, pitch, yaw)`` rad (give one, or both only if they agree; neither =
+identity), ``natural_frequency`` (rad/s), ``damping_ratio``, ``max_torque`` (N m per axis, 0 =
+none). All but ``inertia`` can be changed at run time, e.g. ``ros2 param set /slew_controller
+target_euler_321 "[0.0, 0.0, 1.0]"`` starts a new slew.
+"""
+
+import math
+import sys
+
+from attitude_sim.control import SlewController
+from attitude_sim.parameters import (INITIAL_ATTITUDE_AGREEMENT, ParameterError, SPECS,
+                                     validate_value)
+from attitude_sim.ros_messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
+                                       vector3_values)
+from attitude_sim.rotations import (euler_to_quaternion, quaternion_angle_between,
+                                    quaternion_normalize)
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException, ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+# Outputs: the plant's QoS (reliable, volatile, keep-last 10), what recorders and RViz expect.
+OUTPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# Inputs: a controller must act on the newest state. A deep queue would make a controller that
+# falls behind (a plant faster than real time) work through stale samples, one sample of
+# command delay per queued message; with 2 the delay stays under two publish periods and a
+# quaternion still finds the body rates of its own stamp.
+INPUT_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE)
+# States whose other half never arrived are forgotten beyond this many (e.g. after a reset).
+MAX_PENDING_STATES = 50
+LOG_PERIOD_S = 5.0
+
+# name: (default, description, (low, high) for scalars, changeable at run time)
+PARAMETERS = {
+    'inertia': (SPECS['inertia'].default, SPECS['inertia'].description, None, False),
+    'target_quaternion': (None, 'Target attitude (x, y, z, w), body orientation in the inertial '
+                          'frame; normalised. Default: identity.', None, True),
+    'target_euler_321': (None, 'Target attitude as 3-2-1 Euler angles (roll, pitch, yaw), rad; '
+                         'may be given with target_quaternion only if both agree.', None, True),
+    'natural_frequency': (0.2, 'Closed-loop natural frequency wn, rad/s (Kp = wn^2 I).',
+                          (1e-6, 100.0), True),
+    'damping_ratio': (1.0, 'Closed-loop damping ratio zeta (Kd = 2 zeta wn I); 1 = critical.',
+                      (1e-3, 10.0), True),
+    'max_torque': (0.0, 'Per-axis torque saturation, N m; 0 = none.', (0.0, 1e9), True),
+}
+
+
+def validate_controller_value(name, value):
+    """
+    Check one of the controller's parameters; return it in canonical form.
+
+    Raises :class:`attitude_sim.parameters.ParameterError`. Unknown names pass unchanged.
+    """
+    if name not in PARAMETERS or name == 'inertia':
+        return validate_value(name, value)  # the plant's own check for the shared name
+    limits = PARAMETERS[name][2]
+    if value is None:
+        return None
+    if limits is None:
+        count = 4 if name == 'target_quaternion' else 3
+        if isinstance(value, (str, bool)) or not hasattr(value, '__len__') or \
+                len(value) != count or not all(math.isfinite(float(v)) for v in value):
+            raise ParameterError(name, f'expected {count} finite numbers, got {value!r}')
+        numbers = [float(v) for v in value]
+        if name == 'target_quaternion' and not math.hypot(*numbers) > 0.0:
+            raise ParameterError(name, 'the zero quaternion is not a rotation')
+        return numbers
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not limits[0] <= value <= limits[1]:
+        raise ParameterError(name, f'expected a number in [{limits[0]:g}, {limits[1]:g}], '
+                             f'got {value!r}')
+    return float(value)
+
+
+def target_from(target_quaternion, target_euler_321):
+    """Return the target quaternion from the two optional parameters (either-or, as the plant)."""
+    quaternion = None
+    if target_quaternion is not None:
+        quaternion = tuple(float(v) for v in quaternion_normalize(target_quaternion))
+    if target_euler_321 is not None:
+        roll, pitch, yaw = target_euler_321
+        from_euler = tuple(float(v) for v in euler_to_quaternion((yaw, pitch, roll), '321'))
+        if quaternion is not None:
+            disagreement = float(quaternion_angle_between(quaternion, from_euler))
+            if disagreement > INITIAL_ATTITUDE_AGREEMENT:
+                raise ParameterError('target_euler_321', f'disagrees with target_quaternion by '
+                                     f'{disagreement:.3g} rad; give one, or both consistent')
+        quaternion = from_euler
+    return quaternion if quaternion is not None else (0.0, 0.0, 0.0, 1.0)
+
+
+class SlewControllerNode(Node):
+    """Commands ``torque`` from the plant's state to slew to and hold a target attitude."""
+
+    def __init__(self, **kwargs):
+        super().__init__('slew_controller', **kwargs)
+        self._refusal = None  # the last ParameterError of the validator, for start-up errors
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        values = {}
+        for name, (default, description, limits, dynamic) in PARAMETERS.items():
+            descriptor = ParameterDescriptor(
+                name=name, description=description, read_only=not dynamic,
+                dynamic_typing=True)  # YAML integers (`max_torque: 0`) are fine
+            if limits is not None:
+                descriptor.floating_point_range = [FloatingPointRange(
+                    from_value=limits[0], to_value=limits[1], step=0.0)]
+            try:
+                self.declare_parameter(name, default, descriptor)
+            except InvalidParameterValueException as error:
+                # rclpy wraps the reason in boilerplate: say it in one plain line instead.
+                raise self._refusal or ParameterError(
+                    name, str(error).partition('Reason: ')[2].rpartition(':')[0]) from None
+            values[name] = validate_controller_value(name, self.get_parameter(name).value)
+        self._law = SlewController(
+            values['inertia'], target_from(values['target_quaternion'],
+                                           values['target_euler_321']),
+            values['natural_frequency'], values['damping_ratio'], values['max_torque'])
+        self._pending = {}  # stamp ns -> [quaternion message, body-rates message]
+        self._torque = Vector3Stamped()  # frame_id '' = body axes
+        self._error = Vector3Stamped()
+
+        self._pub_torque = self.create_publisher(Vector3Stamped, 'torque', OUTPUT_QOS)
+        self._pub_error = self.create_publisher(Vector3Stamped, 'slew/error', OUTPUT_QOS)
+        self.create_subscription(QuaternionStamped, 'attitude/quaternion',
+                                 self._on_quaternion, INPUT_QOS)
+        self.create_subscription(Vector3Stamped, 'attitude/body_rates', self._on_body_rates,
+                                 INPUT_QOS)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.get_logger().info(
+            f'target {self._law.target_quaternion} (x, y, z, w), wn '
+            f'{values["natural_frequency"]:g} rad/s, zeta {values["damping_ratio"]:g}, '
+            f'max_torque {values["max_torque"]:g} N m')
+
+    # -- parameters ---------------------------------------------------------------------------
+    def _validate_parameters(self, parameters):
+        changed = {p.name: p.value for p in parameters}
+        try:
+            for name, value in changed.items():
+                validate_controller_value(name, value)
+            if {'target_quaternion', 'target_euler_321'} & changed.keys():
+                target_from(*(validate_controller_value(name, changed[name] if name in changed
+                                                        else self._current(name))
+                              for name in ('target_quaternion', 'target_euler_321')))
+        except ParameterError as error:
+            self._refusal = error
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    def _current(self, name):
+        return self.get_parameter(name).value if self.has_parameter(name) else None
+
+    def _apply_parameters(self, parameters):
+        if not hasattr(self, '_law'):
+            return  # still declaring: __init__ reads the values itself
+        names = {p.name for p in parameters}
+        if {'target_quaternion', 'target_euler_321'} & names:
+            self._law.set_target(target_from(self._current('target_quaternion'),
+                                             self._current('target_euler_321')))
+            self.get_logger().info(f'new target {self._law.target_quaternion} (x, y, z, w)')
+        if {'natural_frequency', 'damping_ratio'} & names:
+            self._law.set_gains(self._current('natural_frequency'),
+                                self._current('damping_ratio'))
+        if 'max_torque' in names:
+            self._law.set_max_torque(self._current('max_torque'))
+
+    # -- state in, torque out -----------------------------------------------------------------
+    def _on_quaternion(self, message):
+        self._pair(message, 0)
+
+    def _on_body_rates(self, message):
+        self._pair(message, 1)
+
+    def _pair(self, message, slot):
+        """Act on a state once both halves with the same stamp have arrived."""
+        stamp_ns = nanoseconds_from_stamp(message.header.stamp)
+        halves = self._pending.setdefault(stamp_ns, [None, None])
+        halves[slot] = message
+        if halves[0] is None or halves[1] is None:
+            if len(self._pending) > MAX_PENDING_STATES:
+                del self._pending[min(self._pending)]
+            return
+        # Samples older than a complete one are stale: the plant has moved on.
+        for old in [s for s in self._pending if s <= stamp_ns]:
+            del self._pending[old]
+        self._on_state(*halves)
+
+    def _on_state(self, quaternion_message, rates_message):
+        quaternion = quaternion_values(quaternion_message.quaternion)
+        body_rates = vector3_values(rates_message.vector)
+        self._torque.header.stamp = quaternion_message.header.stamp
+        set_vector3(self._torque.vector, self._law.torque(quaternion, body_rates))
+        self._pub_torque.publish(self._torque)
+        error = self._law.error(quaternion)
+        self._error.header = rates_message.header
+        set_vector3(self._error.vector, error)
+        self._pub_error.publish(self._error)
+        stamp_ns = nanoseconds_from_stamp(quaternion_message.header.stamp)
+        # How far the plant has moved on by the time we act (use_sim_time: /clock): the
+        # command delay a user needs to know when the plant runs faster than real time.
+        lag_s = max(0, self.get_clock().now().nanoseconds - stamp_ns) * 1e-9
+        self.get_logger().info(
+            f'pointing error {math.degrees(math.sqrt(sum(e * e for e in error))):.4f} deg, '
+            f'|w| {math.degrees(math.sqrt(sum(w * w for w in body_rates))):.4f} deg/s at '
+            f't = {stamp_ns * 1e-9:.2f} s (acting {lag_s:.3f} s after the state)',
+            throttle_duration_sec=LOG_PERIOD_S)
+
+
+def main(args=None):
+    """Run slew_controller; exit 2 with one line on a bad start-up parameter."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SlewControllerNode()
+        rclpy.spin(node)
+    except (ParameterError, ParameterException) as error:
+        print(f'slew_controller: {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

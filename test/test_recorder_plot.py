@@ -1,0 +1,234 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_record and attitude_plot: a real rosbag2 bag of the plant, and a PNG from any bag.
+
+The bags are read back with ``rosbags`` (an implementation independent of rclpy); synthetic bags
+for the plot tests are written with ``rosbags`` too, in both storage formats.
+"""
+
+import math
+import os
+from pathlib import Path
+import signal
+
+from attitude_sim import plot
+from attitude_sim.attitude_node import AttitudeNode
+from attitude_sim.recorder import BagRecorder
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+from ros_harness import (Collector, RELIABLE, ROOT, ros_context, spin_for, spin_until,
+                         start_executable, stop)
+from rosbags.highlevel import AnyReader
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import get_typestore, Stores
+from std_msgs.msg import String
+from std_srvs.srv import SetBool
+import yaml
+
+PACKAGE = 'attitude_sim'
+RATE_HZ = 20.0
+PERIOD_NS = 50_000_000
+SAMPLES = 200  # 10 s of simulation time
+SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
+                 '/attitude/imu', '/attitude/angular_momentum', '/clock')
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+# Installed executables import the installed package, also when the caller's PYTHONPATH names
+# only the source tree (`PYTHONPATH=.:test pytest`): their entry points need its metadata.
+INSTALL_ENV = {'PYTHONPATH': os.pathsep.join(
+    [str(path) for path in (ROOT / 'install' / PACKAGE / 'lib').glob('python3*/site-packages')]
+    + [os.environ.get('PYTHONPATH', '')])}
+
+
+def read_bag(path):
+    """Return {topic: [(log_time_ns, message), ...]} read with rosbags."""
+    messages = {}
+    with AnyReader([Path(path)]) as reader:
+        for connection, log_time, data in reader.messages():
+            messages.setdefault(connection.topic, []).append(
+                (log_time, reader.deserialize(data, connection.msgtype)))
+    return messages
+
+
+def stamp_of(message):
+    stamp = message.clock if hasattr(message, 'clock') else message.header.stamp
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def call(executor, node, service_type, name, request):
+    client = node.create_client(service_type, name)
+    spin_until(executor, client.service_is_ready, 10, name)
+    future = client.call_async(request)
+    spin_until(executor, future.done, 10, f'{name} answer')
+    return future.result()
+
+
+@pytest.fixture(scope='module')
+def plant_bag(tmp_path_factory):
+    """Record at least SAMPLES samples of the plant from t = 0; return the bag and more."""
+    path = tmp_path_factory.mktemp('record') / 'bag'
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=[
+            Parameter('initial_body_rates', value=[0.3, 0.02, -0.2]),
+            # Paced as in the demo: a plant as fast as possible would outrun Python readers.
+            Parameter('publish_rate', value=RATE_HZ), Parameter('real_time_factor', value=20.0),
+            Parameter('publish_clock', value=True), Parameter('start_paused', value=True)])
+        recorder_node = rclpy.create_node('recorder', context=context, parameter_overrides=[
+            Parameter('use_sim_time', value=True)])
+        recorder = BagRecorder(recorder_node, path)
+        probe = rclpy.create_node('probe', context=context)
+        collected = Collector(probe, {'attitude/quaternion': QuaternionStamped})
+        for node in (plant, recorder_node, probe):
+            executor.add_node(node)
+        spin_until(executor, lambda: all(recorder_node.count_publishers(t)
+                                         for t in SAMPLE_TOPICS), 10, 'the plant')
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=False)).success
+        spin_until(executor, lambda: recorder.counts.get('/attitude/quaternion', 0) >= SAMPLES,
+                   20, f'{SAMPLES} samples')
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=True)).success
+        # Take what was published before the pause took effect: until nothing new arrives.
+        previous = None
+        while previous != recorder.counts:
+            previous = dict(recorder.counts)
+            spin_for(executor, 0.3)
+        recorder.close()
+        counts = dict(recorder.counts)
+        quaternions = [(m.header.stamp.sec, m.header.stamp.nanosec, m.quaternion.x,
+                        m.quaternion.y, m.quaternion.z, m.quaternion.w)
+                       for m in collected.messages['attitude/quaternion']]
+    return path, counts, quaternions
+
+
+def test_recorded_bag_is_a_standard_rosbag2_bag_with_every_sample_once(plant_bag):
+    path, counts, quaternions = plant_bag
+    metadata = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert metadata['version'] == 9 and metadata['storage_identifier'] == 'mcap'
+    assert metadata['relative_file_paths'] == ['bag.mcap'] and (path / 'bag.mcap').is_file()
+    listed = {t['topic_metadata']['name']: t for t in metadata['topics_with_message_count']}
+    assert listed['/attitude/imu']['topic_metadata']['type'] == 'sensor_msgs/msg/Imu'
+    offered = listed['/attitude/quaternion']['topic_metadata']['offered_qos_profiles']
+    assert offered and offered[0]['reliability'] == 'reliable'
+    assert listed['/attitude/quaternion']['topic_metadata']['type_description_hash'].startswith(
+        'RIHS01_')
+
+    messages = read_bag(path)
+    assert {topic: len(m) for topic, m in messages.items()} == counts
+    assert {topic: t['message_count'] for topic, t in listed.items()} == counts
+    n = counts['/attitude/quaternion']
+    assert n >= SAMPLES
+    for topic in SAMPLE_TOPICS:
+        # No gap, no duplicate: every sample from t = 0, exactly one publish period apart.
+        assert [stamp_of(m) for _, m in messages[topic]] == \
+            [k * PERIOD_NS for k in range(n)], topic
+    last_s = (n - 1) * PERIOD_NS * 1e-9
+    assert len(messages['/diagnostics']) == math.floor(last_s) + 1
+    # The bytes are written as received: the bag holds exactly what a subscriber got.
+    assert [(m.header.stamp.sec, m.header.stamp.nanosec, m.quaternion.x, m.quaternion.y,
+             m.quaternion.z, m.quaternion.w)
+            for _, m in messages['/attitude/quaternion']] == quaternions
+    # Log times are the recorder's clock (here /clock: simulation time), never ahead of it.
+    log_times = [t for t, _ in messages['/attitude/quaternion']]
+    assert 0 <= min(log_times) and max(log_times) <= (n - 1) * PERIOD_NS
+
+
+def test_plot_makes_a_png_of_the_recorded_run(plant_bag, tmp_path, capsys):
+    output = tmp_path / 'run.png'
+    assert plot.main([str(plant_bag[0]), '-o', str(output)]) == 0
+    assert capsys.readouterr().out.strip() == str(output)
+    data = output.read_bytes()
+    assert data[:8] == b'\x89PNG\r\n\x1a\n' and len(data) > 50_000
+    width, height = int.from_bytes(data[16:20], 'big'), int.from_bytes(data[20:24], 'big')
+    assert (width, height) == (1300, 1000)
+
+
+def write_bag(path, topics, storage=StoragePlugin.MCAP, samples=20):
+    """Write a synthetic bag: ``topics`` maps names to types; plant-like content."""
+    Time = TYPESTORE.types['builtin_interfaces/msg/Time']
+    Header = TYPESTORE.types['std_msgs/msg/Header']
+    with Writer(path, version=9, storage_plugin=storage) as writer:
+        for topic, msgtype in topics.items():
+            connection = writer.add_connection(topic, msgtype, typestore=TYPESTORE)
+            kind = TYPESTORE.types[msgtype]
+            for k in range(samples):
+                stamp = k * PERIOD_NS
+                header = Header(stamp=Time(sec=stamp // 10**9, nanosec=stamp % 10**9),
+                                frame_id='world')
+                if msgtype.endswith('QuaternionStamped'):
+                    body = TYPESTORE.types['geometry_msgs/msg/Quaternion'](
+                        x=0.0, y=0.0, z=math.sin(k / 40), w=math.cos(k / 40))
+                    message = kind(header=header, quaternion=body)
+                elif msgtype.endswith('Vector3Stamped'):
+                    message = kind(header=header, vector=TYPESTORE.types[
+                        'geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.05))
+                else:
+                    message = kind(data='hello')
+                writer.write(connection, stamp, TYPESTORE.serialize_cdr(message, msgtype))
+
+
+def plant_topics(namespace):
+    return {f'{namespace}/attitude/quaternion': 'geometry_msgs/msg/QuaternionStamped',
+            **{f'{namespace}/attitude/{name}': 'geometry_msgs/msg/Vector3Stamped'
+               for name in ('euler', 'body_rates', 'angular_momentum')}}
+
+
+def test_plot_finds_a_namespaced_plant_in_an_sqlite3_bag(tmp_path, capsys):
+    bag = tmp_path / 'sat1'
+    write_bag(bag, plant_topics('/sat1'), StoragePlugin.SQLITE3)
+    assert plot.main([str(bag)]) == 0  # default output: BAG.png next to the bag
+    assert capsys.readouterr().out.strip() == str(tmp_path / 'sat1.png')
+    assert (tmp_path / 'sat1.png').stat().st_size > 20_000
+
+
+def test_plot_refuses_a_bag_without_the_plant_topics_with_one_message_and_status_2(
+        tmp_path, capsys):
+    bag = tmp_path / 'chatter'
+    write_bag(bag, {'/chatter': 'std_msgs/msg/String',
+                    '/attitude/quaternion': 'geometry_msgs/msg/QuaternionStamped'})
+    assert plot.main([str(bag), '-o', str(tmp_path / 'x.png')]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ''
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('attitude_plot: ')
+    assert 'lacks the attitude_sim plant topics /attitude/euler, /attitude/body_rates, ' \
+        '/attitude/angular_momentum' in lines[0]
+    assert not (tmp_path / 'x.png').exists()
+    # Not a bag at all, and a bag with two plants: also one line and status 2.
+    assert plot.main([str(tmp_path)]) == 2
+    assert 'cannot read' in capsys.readouterr().err
+    both = tmp_path / 'both'
+    write_bag(both, {**plant_topics('/a'), **plant_topics('/b')})
+    assert plot.main([str(both)]) == 2
+    assert 'several plants in the bag (/a, /b); choose one with --namespace' in \
+        capsys.readouterr().err
+    assert plot.main([str(both), '--namespace', 'b', '-o', str(tmp_path / 'b.png')]) == 0
+
+
+def test_attitude_record_cli_records_namespaced_and_discovered_topics_until_sigint(tmp_path):
+    bag = tmp_path / 'cli'
+    # Options after the ROS arguments' closing `--`, as `ros2 run ... --ros-args ... --` allows.
+    process = start_executable('attitude_record', '-r', '__ns:=/sat1', '--',
+                               '-o', str(bag), 'torque', '/chatter', env=INSTALL_ENV)
+    with ros_context() as (context, executor):
+        probe = rclpy.create_node('probe', context=context)
+        executor.add_node(probe)
+        torque = probe.create_publisher(Vector3Stamped, '/sat1/torque', RELIABLE)
+        chatter = probe.create_publisher(String, '/chatter', RELIABLE)
+        # /chatter's type is found in the graph, so it is subscribed once it is published.
+        spin_until(executor, lambda: probe.count_subscribers('/sat1/torque') and
+                   probe.count_subscribers('/chatter'), 20, 'the recorder')
+        for k in range(5):
+            message = Vector3Stamped()
+            message.vector.x = float(k)
+            torque.publish(message)
+            chatter.publish(String(data=f'hello {k}'))
+        spin_for(executor, 1.0)  # delivery; the recorder reports nothing per message
+        returncode, out, err = stop(process, signal.SIGINT)
+    assert returncode == 0, err
+    assert f'10 messages on 2 topics in {bag}' in out
+    messages = read_bag(bag)
+    assert [m.vector.x for _, m in messages['/sat1/torque']] == [0.0, 1.0, 2.0, 3.0, 4.0]
+    assert [m.data for _, m in messages['/chatter']] == [f'hello {k}' for k in range(5)]
