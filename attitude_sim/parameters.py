@@ -159,28 +159,33 @@ def validate_value(name, value):
     return value
 
 
-def initial_quaternion(values):
-    """Return ``(quaternion, warnings)`` from the two optional initial-attitude parameters."""
+def attitude_from_parameters(quaternion, euler_321, names=('initial_quaternion',
+                                                           'initial_euler_321')):
+    """
+    Return ``(quaternion, warnings)`` from an optional quaternion and optional 3-2-1 angles.
+
+    Either may be None; both given must agree within :data:`INITIAL_ATTITUDE_AGREEMENT`;
+    neither means the identity. ``names`` are the two parameters' names, for the messages.
+    """
     warnings = []
-    given_q, given_euler = values.get('initial_quaternion'), values.get('initial_euler_321')
-    quaternion = (0.0, 0.0, 0.0, 1.0)
-    if given_q is not None:
-        norm = math.sqrt(sum(v * v for v in given_q))
+    result = (0.0, 0.0, 0.0, 1.0)
+    if quaternion is not None:
+        norm = math.sqrt(sum(v * v for v in quaternion))
         if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-            warnings.append(f'initial_quaternion has norm {norm:.9g}; normalised')
-        quaternion = tuple(float(v) for v in quaternion_normalize(given_q))
-    if given_euler is not None:
-        roll, pitch, yaw = given_euler
+            warnings.append(f'{names[0]} has norm {norm:.9g}; normalised')
+        result = tuple(float(v) for v in quaternion_normalize(quaternion))
+    if euler_321 is not None:
+        roll, pitch, yaw = euler_321
         from_euler = tuple(float(v) for v in euler_to_quaternion((yaw, pitch, roll), '321'))
-        if given_q is not None:
-            disagreement = float(quaternion_angle_between(quaternion, from_euler))
+        if quaternion is not None:
+            disagreement = float(quaternion_angle_between(result, from_euler))
             if disagreement > INITIAL_ATTITUDE_AGREEMENT:
                 raise ParameterError(
-                    'initial_euler_321', 'disagrees with initial_quaternion by '
-                    f'{disagreement:.3g} rad; give one of them, or both consistent')
+                    names[1], f'disagrees with {names[0]} by {disagreement:.3g} rad; give '
+                    'one of them, or both consistent')
         else:
-            quaternion = from_euler
-    return quaternion, warnings
+            result = from_euler
+    return result, warnings
 
 
 def build_config(values):
@@ -191,7 +196,8 @@ def build_config(values):
             'or nothing else in the graph can follow the simulation time')
     if values['inertial_frame_id'] == values['body_frame_id']:
         raise ParameterError('body_frame_id', 'must differ from inertial_frame_id')
-    quaternion, warnings = initial_quaternion(values)
+    quaternion, warnings = attitude_from_parameters(values.get('initial_quaternion'),
+                                                    values.get('initial_euler_321'))
     config = SimulatorConfig(
         inertia=Inertia.from_values(values['inertia']),
         initial_quaternion=quaternion,

@@ -31,12 +31,10 @@ import math
 import sys
 
 from attitude_sim.control import SlewController
-from attitude_sim.parameters import (INITIAL_ATTITUDE_AGREEMENT, ParameterError, SPECS,
+from attitude_sim.parameters import (attitude_from_parameters, ParameterError, SPECS,
                                      validate_value)
 from attitude_sim.ros_messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                        vector3_values)
-from attitude_sim.rotations import (euler_to_quaternion, quaternion_angle_between,
-                                    quaternion_normalize)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 import rclpy
@@ -100,19 +98,8 @@ def validate_controller_value(name, value):
 
 def target_from(target_quaternion, target_euler_321):
     """Return the target quaternion from the two optional parameters (either-or, as the plant)."""
-    quaternion = None
-    if target_quaternion is not None:
-        quaternion = tuple(float(v) for v in quaternion_normalize(target_quaternion))
-    if target_euler_321 is not None:
-        roll, pitch, yaw = target_euler_321
-        from_euler = tuple(float(v) for v in euler_to_quaternion((yaw, pitch, roll), '321'))
-        if quaternion is not None:
-            disagreement = float(quaternion_angle_between(quaternion, from_euler))
-            if disagreement > INITIAL_ATTITUDE_AGREEMENT:
-                raise ParameterError('target_euler_321', f'disagrees with target_quaternion by '
-                                     f'{disagreement:.3g} rad; give one, or both consistent')
-        quaternion = from_euler
-    return quaternion if quaternion is not None else (0.0, 0.0, 0.0, 1.0)
+    return attitude_from_parameters(target_quaternion, target_euler_321,
+                                    ('target_quaternion', 'target_euler_321'))[0]
 
 
 class SlewControllerNode(Node):

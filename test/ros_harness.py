@@ -14,6 +14,7 @@ import os
 from pathlib import Path
 import signal
 import subprocess
+import sys
 import time
 
 import rclpy
@@ -22,6 +23,12 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 ROOT = Path(__file__).resolve().parents[1]
 EXECUTABLES = ROOT / 'install' / 'attitude_sim' / 'lib' / 'attitude_sim'
+INSTALLED_SITE_PACKAGES = ROOT / 'install' / 'attitude_sim' / 'lib' / \
+    f'python{sys.version_info.major}.{sys.version_info.minor}' / 'site-packages'
+# Installed executables import the installed package, also when the caller's PYTHONPATH names
+# only the source tree (`PYTHONPATH=.:test pytest`): their entry points need its metadata.
+INSTALL_ENV = {'PYTHONPATH': os.pathsep.join(
+    [str(INSTALLED_SITE_PACKAGES), os.environ.get('PYTHONPATH', '')])}
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 
 
@@ -84,7 +91,7 @@ def start_executable(name, *ros_args, env=None):
     if ros_args:
         command += ['--ros-args', *ros_args]
     return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, **(env or {})})
+                            env={**os.environ, **INSTALL_ENV, **(env or {})})
 
 
 def stop(process, sig=signal.SIGINT, timeout_s=10):

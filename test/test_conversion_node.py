@@ -9,10 +9,7 @@ returns the angles in the order of application (our digit order), which the topi
 """
 
 import math
-import os
-from pathlib import Path
 import signal
-import sys
 
 from attitude_sim.conversion_node import ConversionNode, ConversionParameterError
 from attitude_sim.rotations import EULER_SEQUENCES
@@ -26,6 +23,7 @@ from ros_harness import (Collector, RELIABLE, ros_context, spin_until, stamp_ns,
                          start_executable, stop)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
+from test_rotations_support import scipy_sequence
 
 PREFIX = '/attitude_converter/'
 INPUTS = {'quaternion_in': QuaternionStamped, 'euler_in': Vector3Stamped, 'imu_in': Imu}
@@ -33,17 +31,6 @@ OUTPUTS = {'euler_out': Vector3Stamped, 'axis_angle_out': Vector3Stamped,
            'euler_rates_out': Vector3Stamped, 'quaternion_out': QuaternionStamped}
 SEQUENCES = sorted(EULER_SEQUENCES)
 TIMEOUT_S = 10.0
-# The installed executable runs against its own install (as after sourcing install/setup.bash),
-# also when the caller's PYTHONPATH names only the source tree.
-INSTALL_ENV = {'PYTHONPATH': os.pathsep.join([str(
-    Path(__file__).resolve().parents[1] / 'install' / 'attitude_sim' / 'lib' /
-    f'python{sys.version_info.major}.{sys.version_info.minor}' / 'site-packages'),
-    os.environ.get('PYTHONPATH', '')])}
-
-
-def scipy_sequence(sequence):
-    """Our intrinsic digit sequence as scipy's intrinsic (uppercase) axis string."""
-    return ''.join('XYZ'[int(digit) - 1] for digit in sequence)
 
 
 class Rig:
@@ -326,7 +313,7 @@ def test_a_flood_of_mixed_input_does_not_kill_the_node(capfd):
 def test_installed_executable_in_a_namespace_with_a_remapped_input():
     process = start_executable('conversion_node', '-r', '__ns:=/x',
                                '-r', '~/quaternion_in:=/sim/quaternion',
-                               '-p', 'sequence:=313', '-p', 'degrees:=true', env=INSTALL_ENV)
+                               '-p', 'sequence:=313', '-p', 'degrees:=true')
     rotation = Rotation.from_euler('ZXZ', [10.0, 20.0, 30.0], degrees=True)
     try:
         with ros_context() as (context, executor):
@@ -366,7 +353,7 @@ def test_installed_executable_in_a_namespace_with_a_remapped_input():
 
 
 def test_installed_executable_refuses_a_bad_sequence_with_one_line_and_exit_2():
-    process = start_executable('conversion_node', '-p', 'sequence:=322', env=INSTALL_ENV)
+    process = start_executable('conversion_node', '-p', 'sequence:=322')
     _, err = process.communicate(timeout=20)
     returncode = process.returncode
     lines = [line for line in err.splitlines() if line.strip()]

@@ -17,15 +17,11 @@ import sys
 from attitude_sim.rotations import EULER_SEQUENCES
 import numpy as np
 import pytest
-from ros_harness import EXECUTABLES
+from ros_harness import EXECUTABLES, INSTALLED_SITE_PACKAGES
 from scipy.spatial.transform import Rotation
+from test_rotations_support import scipy_sequence
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-INSTALLED_SITE_PACKAGES = (ROOT / 'install' / 'attitude_sim' / 'lib' /
-                           f'python{sys.version_info.major}.{sys.version_info.minor}' /
-                           'site-packages')
 
 
 def run(*args, executable=None):
@@ -44,10 +40,6 @@ def convert(*args):
     done = run(*args, '--json')
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
-
-
-def scipy_sequence(sequence):
-    return ''.join('XYZ'[int(digit) - 1] for digit in sequence)
 
 
 def assert_all_match(result, rotation, sequence='321', degrees=False):

@@ -18,9 +18,9 @@ import time
 
 from attitude_sim.demo import SettlingMonitor
 import pytest
-from ros_harness import EXECUTABLES, ROOT
+from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT
 from scipy.spatial.transform import Rotation
-from test_recorder_plot import INSTALL_ENV, read_bag, stamp_of
+from test_recorder_plot import read_bag, stamp_of
 import yaml
 
 CI_LIMIT_S = 60.0

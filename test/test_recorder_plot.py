@@ -8,7 +8,6 @@ for the plot tests are written with ``rosbags`` too, in both storage formats.
 """
 
 import math
-import os
 from pathlib import Path
 import signal
 
@@ -19,7 +18,7 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (Collector, RELIABLE, ROOT, ros_context, spin_for, spin_until,
+from ros_harness import (Collector, RELIABLE, ros_context, spin_for, spin_until,
                          start_executable, stop)
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
@@ -35,11 +34,6 @@ SAMPLES = 200  # 10 s of simulation time
 SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
                  '/attitude/imu', '/attitude/angular_momentum', '/clock')
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
-# Installed executables import the installed package, also when the caller's PYTHONPATH names
-# only the source tree (`PYTHONPATH=.:test pytest`): their entry points need its metadata.
-INSTALL_ENV = {'PYTHONPATH': os.pathsep.join(
-    [str(path) for path in (ROOT / 'install' / PACKAGE / 'lib').glob('python3*/site-packages')]
-    + [os.environ.get('PYTHONPATH', '')])}
 
 
 def read_bag(path):
@@ -211,7 +205,7 @@ def test_attitude_record_cli_records_namespaced_and_discovered_topics_until_sigi
     bag = tmp_path / 'cli'
     # Options after the ROS arguments' closing `--`, as `ros2 run ... --ros-args ... --` allows.
     process = start_executable('attitude_record', '-r', '__ns:=/sat1', '--',
-                               '-o', str(bag), 'torque', '/chatter', env=INSTALL_ENV)
+                               '-o', str(bag), 'torque', '/chatter')
     with ros_context() as (context, executor):
         probe = rclpy.create_node('probe', context=context)
         executor.add_node(probe)
