@@ -163,17 +163,15 @@ def first_affected_latencies(toggles, walls, wx):
     Wall ms from each torque toggle to the first sample whose rate increment changed.
 
     About a principal axis from rest under a constant torque the rate grows by exactly the same
-    amount every publish period, so the first increment that differs marks the first sample
-    the new command touched.
+    amount every publish period, so the first increment that differs from the one before marks
+    the first sample the new command touched (it may still have the old sign, when the command
+    arrived late in the interval). Only samples received after the command can be touched.
     """
-    increments = np.diff(wx)
     latencies = []
-    for sent_ns, torque in toggles:
-        index = int(np.searchsorted(walls, sent_ns))
-        for k in range(max(index, 1), len(increments)):
-            if np.sign(increments[k]) == np.sign(torque) and \
-                    abs(increments[k - 1] - increments[k]) > 1e-9:
-                latencies.append((walls[k + 1] - sent_ns) / 1e6)
+    for sent_ns, _ in toggles:
+        for k in range(max(int(np.searchsorted(walls, sent_ns)), 2), len(wx)):
+            if abs((wx[k] - wx[k - 1]) - (wx[k - 1] - wx[k - 2])) > 1e-9:
+                latencies.append((walls[k] - sent_ns) / 1e6)
                 break
     return np.array(latencies)
 
