@@ -11,6 +11,7 @@ time-keeping live in the simulator and the pacer; this module translates.
 import sys
 import time
 
+from attitude_sim.node_main import run_node
 from attitude_sim.pacing import Pacer
 from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS,
                                      seconds_to_nanoseconds, validate_value)
@@ -20,10 +21,7 @@ from attitude_sim.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMessage
@@ -301,21 +299,7 @@ class AttitudeNode(Node):
 
 def main(args=None):
     """Run attitude_node; exit 2 with one line on a bad start-up parameter."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = AttitudeNode()
-        rclpy.spin(node)
-    except (ParameterError, ParameterException) as error:
-        print(f'attitude_node: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('attitude_node', AttitudeNode, (ParameterError,), args=args)
 
 
 if __name__ == '__main__':

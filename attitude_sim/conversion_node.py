@@ -55,15 +55,15 @@ import functools
 import math
 import sys
 
+from attitude_sim.node_main import run_node
 from attitude_sim.ros_messages import all_finite, set_quaternion, set_vector3
 from attitude_sim.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
                                     euler_to_quaternion, quaternion_canonical,
                                     quaternion_to_euler, quaternion_to_rotation_vector)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-import rclpy
-from rclpy.exceptions import InvalidParameterValueException, ParameterException
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu
@@ -311,21 +311,8 @@ def spin(node):
 
 def main(args=None):
     """Run conversion_node; exit 2 with one line on a bad start-up parameter."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ConversionNode()
-        spin(node)
-    except (ConversionParameterError, ParameterException) as error:
-        print(f'conversion_node: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('conversion_node', ConversionNode, (ConversionParameterError,), spin=spin,
+                    args=args)
 
 
 if __name__ == '__main__':

@@ -31,15 +31,14 @@ import math
 import sys
 
 from attitude_sim.control import SlewController
+from attitude_sim.node_main import run_node
 from attitude_sim.parameters import (attitude_from_parameters, ParameterError, SPECS,
                                      validate_value)
 from attitude_sim.ros_messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                        vector3_values)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
-import rclpy
-from rclpy.exceptions import InvalidParameterValueException, ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -220,21 +219,7 @@ class SlewControllerNode(Node):
 
 def main(args=None):
     """Run slew_controller; exit 2 with one line on a bad start-up parameter."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SlewControllerNode()
-        rclpy.spin(node)
-    except (ParameterError, ParameterException) as error:
-        print(f'slew_controller: {error}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node('slew_controller', SlewControllerNode, (ParameterError,), args=args)
 
 
 if __name__ == '__main__':

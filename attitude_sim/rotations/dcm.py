@@ -181,6 +181,13 @@ def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
     return u @ vt
 
 
+def _quaternion_matrix(kernel, q):
+    values, count = checked_quaternions(q)
+    if count is None:
+        return np.array(kernel(MATH, *values)).reshape(_M)
+    return _dispatch.evaluate(kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+
+
 def quaternion_to_rotation_matrix(q):
     """
     Rotation matrix ``R(q)``: body components to inertial components, ``v_I = R v_B``.
@@ -200,10 +207,7 @@ def quaternion_to_rotation_matrix(q):
         Zero or non-finite ``q``.
 
     """
-    values, count = checked_quaternions(q)
-    if count is None:
-        return np.array(rotation_matrix_kernel(MATH, *values)).reshape(_M)
-    return _dispatch.evaluate(rotation_matrix_kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+    return _quaternion_matrix(rotation_matrix_kernel, q)
 
 
 def quaternion_to_dcm(q):
@@ -225,10 +229,7 @@ def quaternion_to_dcm(q):
         Zero or non-finite ``q``.
 
     """
-    values, count = checked_quaternions(q)
-    if count is None:
-        return np.array(dcm_kernel(MATH, *values)).reshape(_M)
-    return _dispatch.evaluate(dcm_kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+    return _quaternion_matrix(dcm_kernel, q)
 
 
 def rotation_matrix_to_quaternion(R):

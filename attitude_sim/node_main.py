@@ -1,0 +1,50 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``main()`` every attitude_sim node shares, in the shape of the Jazzy ``demo_nodes_py``.
+
+Init, construct, spin; Ctrl-C, SIGTERM and an external shutdown end quietly with status 0; a
+start-up parameter the node refuses is one line on stderr and status 2, never a traceback.
+"""
+
+import sys
+
+import rclpy
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+
+
+def run_node(program, make_node, parameter_errors=(), spin=rclpy.spin, args=None):
+    """
+    Run the node ``make_node()`` until shutdown and return the process exit status.
+
+    Parameters
+    ----------
+    program : str
+        Prefix of the error line (the executable's name).
+    make_node : callable
+        Builds the node; raises a ``parameter_errors`` type or an rclpy ``ParameterException``
+        for a bad start-up parameter.
+    parameter_errors : tuple of type
+        The node's own exceptions for refused parameters.
+    spin : callable
+        ``spin(node)``; rclpy's by default.
+    args : list of str, optional
+        Command-line arguments for ``rclpy.init``.
+
+    """
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make_node()
+        spin(node)
+    except (ParameterException, *parameter_errors) as error:
+        print(f'{program}: {error}', file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
