@@ -10,8 +10,10 @@ from a separate process with rclpy:
   publishing of every topic: achieved real-time factor, against the pure simulator (the same
   stepping with no ROS) as the baseline in the same run;
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
-  jitter at the subscriber, torque-command-to-first-affected-sample latency, and drift of
-  simulation time against wall time (``--drift-seconds``, 600 for the 10-minute figure).
+  jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
+  wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
+  source timestamps of the samples (when the plant published them); the same figures at the
+  time this Python subscriber got them are printed too, for comparison.
 
 Run: ``make bench`` or ``source env.sh && python -m bench.bench_node [--drift-seconds 600]``.
 """
@@ -58,16 +60,18 @@ class Probe:
         self.node = rclpy.create_node('bench_probe', context=context)
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
-        self.rates = []  # (receive wall ns, stamp ns, wx)
+        # (receive ns, publish ns at the plant, stamp ns, wx); wall times on the system clock,
+        # the publish time is DDS's source timestamp, free of this process's scheduling.
+        self.rates = []
         self.quaternions = 0
         self.node.create_subscription(Vector3Stamped, 'attitude/body_rates', self._on_rates, QOS)
         self.node.create_subscription(QuaternionStamped, 'attitude/quaternion',
                                       self._on_quaternion, QOS)
         self.torque = self.node.create_publisher(Vector3Stamped, 'torque', 10)
 
-    def _on_rates(self, message):
+    def _on_rates(self, message, info):
         stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        self.rates.append((time.monotonic_ns(), stamp, message.vector.x))
+        self.rates.append((time.time_ns(), info['source_timestamp'], stamp, message.vector.x))
 
     def _on_quaternion(self, _):
         self.quaternions += 1
@@ -75,7 +79,7 @@ class Probe:
     def spin(self, seconds, every=None):
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
-            self.executor.spin_once(timeout_sec=0.001)
+            self.executor.spin_once(timeout_sec=0.005)
             if every is not None:
                 every()
 
@@ -103,10 +107,10 @@ def as_fast_as_possible(context, seconds):
     probe = Probe(context)
     try:
         probe.wait_for_samples()
-        first_wall, first_stamp, _ = probe.rates[-1]
+        _, first_wall, first_stamp, _ = probe.rates[-1]
         probe.spin(seconds)
-        last_wall, last_stamp, _ = probe.rates[-1]
-        stamps = [s for _, s, _ in probe.rates]
+        _, last_wall, last_stamp, _ = probe.rates[-1]
+        stamps = [s for _, _, s, _ in probe.rates]
     finally:
         node.terminate()
         node.wait(10)
@@ -128,7 +132,7 @@ def real_time(context, seconds):
             state['torque'] = 0.4 if state['torque'] <= 0 else -0.4
             message = Vector3Stamped()
             message.vector.x = state['torque']
-            toggles.append((time.monotonic_ns(), state['torque']))
+            toggles.append((time.time_ns(), state['torque']))
             probe.torque.publish(message)
             state['next'] = now + rng.uniform(0.15, 0.25)
 
@@ -144,8 +148,9 @@ def real_time(context, seconds):
         node.wait(10)
         probe.node.destroy_node()
     samples = np.array(probe.rates[start_index:], dtype=float)
-    walls, stamps, wx = samples[:, 0], samples[:, 1], samples[:, 2]
+    received, walls, stamps, wx = samples[:, 0], samples[:, 1], samples[:, 2], samples[:, 3]
     period_error = np.abs(np.diff(walls) - np.diff(stamps)) / 1e6
+    received_error = np.abs(np.diff(received) - np.diff(stamps)) / 1e6
     # Drift: receive time minus stamp, minimum over a window (delivery delay filtered out), at
     # the start versus at the end of the run.
     offset = walls - stamps
@@ -153,6 +158,9 @@ def real_time(context, seconds):
     drift = (np.min(offset[-window:]) - np.min(offset[:window])) / 1e6
     latencies = first_affected_latencies(toggles, walls, wx)
     return {'cpu': cpu, 'jitter_p99': float(np.percentile(period_error, 99)),
+            'received_jitter_p99': float(np.percentile(received_error, 99)),
+            'received_latency_p99': float(np.percentile(
+                first_affected_latencies(toggles, received, wx), 99)),
             'latency_p50': float(np.percentile(latencies, 50)),
             'latency_p99': float(np.percentile(latencies, 99)), 'drift': float(drift),
             'toggles': len(latencies), 'samples': len(walls)}
@@ -206,11 +214,15 @@ def main(argv=None):
          '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
-        ['  publish period jitter p99, ms', f'{rt["jitter_p99"]:.2f}',
+        ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',
          f'<= {TARGETS["jitter_ms"]:.0f}', verdict(rt['jitter_p99'] <= TARGETS['jitter_ms'])],
+        ['  the same at this Python subscriber (its own scheduling added), ms',
+         f'{rt["received_jitter_p99"]:.2f}', '-', '-'],
         [f'  torque -> first affected sample p50 / p99, ms ({rt["toggles"]} commands)',
          f'{rt["latency_p50"]:.2f} / {rt["latency_p99"]:.2f}',
          f'<= {TARGETS["latency_ms"]:.0f}', verdict(rt['latency_p99'] <= TARGETS['latency_ms'])],
+        ['  the same p99 until received by this Python subscriber, ms',
+         f'{rt["received_latency_p99"]:.2f}', '-', '-'],
         [f'  drift of simulation vs wall time over {run_seconds:g} s, ms', f'{rt["drift"]:.3f}',
          f'<= {TARGETS["drift_ms"]:.0f}', verdict(abs(rt['drift']) <= TARGETS['drift_ms'])],
     ], title='attitude_node')
