@@ -28,7 +28,8 @@ def vector3_values(vector):
 
 def set_vector3(vector, values):
     """Write three floats into a ``geometry_msgs/Vector3``."""
-    vector.x, vector.y, vector.z = (float(v) for v in values)
+    x, y, z = values  # unpacked, not a generator: this runs for every published sample
+    vector.x, vector.y, vector.z = float(x), float(y), float(z)
 
 
 def quaternion_values(quaternion):
@@ -38,7 +39,8 @@ def quaternion_values(quaternion):
 
 def set_quaternion(quaternion, values):
     """Write ``(x, y, z, w)`` into a ``geometry_msgs/Quaternion``."""
-    quaternion.x, quaternion.y, quaternion.z, quaternion.w = (float(v) for v in values)
+    x, y, z, w = values
+    quaternion.x, quaternion.y, quaternion.z, quaternion.w = float(x), float(y), float(z), float(w)
 
 
 def all_finite(values):

@@ -29,9 +29,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 import math
 
-from attitude_sim.dynamics import angular_momentum_inertial, kinetic_energy
 from attitude_sim.integrators import make_stepper
-from attitude_sim.rotations import quaternion_to_euler
+from attitude_sim.rotations import quaternion_rotate_vector, quaternion_to_euler
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
 
@@ -97,6 +96,7 @@ class AttitudeSimulator:
     def __init__(self, config):
         self._config = config
         self._stepper = make_stepper(config.integrator, config.inertia)
+        self._inertia_rows = tuple(tuple(float(v) for v in row) for row in config.inertia.tensor)
         self._step_ns = int(config.integration_step_ns)
         if self._step_ns <= 0:
             raise ValueError('integration_step_ns must be a positive integer')
@@ -251,15 +251,17 @@ class AttitudeSimulator:
         state = self._state
         q, omega = state[:4], state[4:]
         (yaw, pitch, roll), gimbal_lock = quaternion_to_euler(q, '321', return_singular=True)
-        inertia = self._config.inertia
-        momentum = angular_momentum_inertial(q, omega, inertia)
+        # H_B = I w and T = w . H_B / 2 on floats: numpy would cost more than the sample.
+        wx, wy, wz = omega
+        body_momentum = tuple(a * wx + b * wy + c * wz for a, b, c in self._inertia_rows)
         return Sample(
             time_ns=self._time_ns,
             quaternion=q,
             body_rates=omega,
             euler_321=(float(roll), float(pitch), float(yaw)),
             gimbal_lock=bool(gimbal_lock),
-            angular_momentum=tuple(float(v) for v in momentum),
-            kinetic_energy=float(kinetic_energy(omega, inertia)),
+            angular_momentum=tuple(quaternion_rotate_vector(q, body_momentum).tolist()),
+            kinetic_energy=0.5 * (wx * body_momentum[0] + wy * body_momentum[1] +
+                                  wz * body_momentum[2]),
             quaternion_norm_error=self._stepper.norm_error,
         )

@@ -207,14 +207,17 @@ class SlewControllerNode(Node):
         set_vector3(self._error.vector, error)
         self._pub_error.publish(self._error)
         stamp_ns = nanoseconds_from_stamp(quaternion_message.header.stamp)
-        # How far the plant has moved on by the time we act (use_sim_time: /clock): the
-        # command delay a user needs to know when the plant runs faster than real time.
-        lag_s = max(0, self.get_clock().now().nanoseconds - stamp_ns) * 1e-9
+        # How far the plant has moved on by the time we act: the command delay a user needs to
+        # know when the plant runs faster than real time. Only on simulation time (/clock):
+        # without it the stamps and this node's clock do not share an origin.
+        lag = ''
+        if self.get_parameter('use_sim_time').value:
+            lag_s = max(0, self.get_clock().now().nanoseconds - stamp_ns) * 1e-9
+            lag = f' (acting {lag_s:.3f} s after the state)'
         self.get_logger().info(
             f'pointing error {math.degrees(math.sqrt(sum(e * e for e in error))):.4f} deg, '
             f'|w| {math.degrees(math.sqrt(sum(w * w for w in body_rates))):.4f} deg/s at '
-            f't = {stamp_ns * 1e-9:.2f} s (acting {lag_s:.3f} s after the state)',
-            throttle_duration_sec=LOG_PERIOD_S)
+            f't = {stamp_ns * 1e-9:.2f} s{lag}', throttle_duration_sec=LOG_PERIOD_S)
 
 
 def main(args=None):
