@@ -8,6 +8,7 @@ is the contract in ``../shared/INTERFACE.md`` and the README. All the physics an
 time-keeping live in the simulator and the pacer; this module translates.
 """
 
+import functools
 import sys
 import time
 
@@ -22,6 +23,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMessage
@@ -83,17 +85,19 @@ class AttitudeNode(Node):
         self._next_diagnostics_ns = 0
         self._make_messages()
 
-        self._pub_quaternion = self.create_publisher(
-            QuaternionStamped, 'attitude/quaternion', STATE_QOS)
-        self._pub_euler = self.create_publisher(Vector3Stamped, 'attitude/euler', STATE_QOS)
-        self._pub_rates = self.create_publisher(
-            Vector3Stamped, 'attitude/body_rates', STATE_QOS)
-        self._pub_imu = self.create_publisher(Imu, 'attitude/imu', STATE_QOS)
-        self._pub_momentum = self.create_publisher(
-            Vector3Stamped, 'attitude/angular_momentum', STATE_QOS)
-        self._pub_diagnostics = self.create_publisher(
-            DiagnosticArray, '/diagnostics', STATE_QOS)
-        self._pub_clock = (self.create_publisher(ClockMessage, '/clock', CLOCK_QOS)
+        publish = functools.partial(
+            self.create_publisher, qos_profile=STATE_QOS,
+            # No QoS-event handlers on the outputs: each is one more entity in every executor
+            # cycle (measured ~40 % of the cycle's cost); an incompatible subscriber still
+            # warns on its own side.
+            event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
+        self._pub_quaternion = publish(QuaternionStamped, 'attitude/quaternion')
+        self._pub_euler = publish(Vector3Stamped, 'attitude/euler')
+        self._pub_rates = publish(Vector3Stamped, 'attitude/body_rates')
+        self._pub_imu = publish(Imu, 'attitude/imu')
+        self._pub_momentum = publish(Vector3Stamped, 'attitude/angular_momentum')
+        self._pub_diagnostics = publish(DiagnosticArray, '/diagnostics')
+        self._pub_clock = (publish(ClockMessage, '/clock', qos_profile=CLOCK_QOS)
                            if self._publish_clock else None)
         self.create_subscription(Vector3Stamped, 'torque', self._on_torque, STATE_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)
