@@ -103,7 +103,7 @@ def record_fast_run(sim_seconds):
             assert client.wait_for_service(timeout_sec=20)
             spin_until(executor, lambda: all(
                 probe.count_publishers(t) for t in topics), 20, 'publishers')
-            time.sleep(0.5)  # let every subscription match before the first sample
+            time.sleep(1.0)  # let every subscription match before the first sample
             future = client.call_async(SetBool.Request(data=False))
             spin_until(executor, future.done, 10, 'resume')
             samples = sim_seconds * 10 + 1
@@ -115,12 +115,15 @@ def record_fast_run(sim_seconds):
 
 
 def test_as_fast_as_possible_runs_are_bit_identical():
-    first, second = record_fast_run(20), record_fast_run(20)
-    for topic in first:
-        assert first[topic] == second[topic], topic
-    stamps = [stamp_ns(deserialize_message(raw, QuaternionStamped))
-              for raw in first['attitude/quaternion']]
-    assert stamps == [k * 100_000_000 for k in range(201)]  # every sample, none lost
+    runs = record_fast_run(20), record_fast_run(20)
+    for run in runs:  # every sample of each run arrived, none lost or late-matched
+        stamps = [stamp_ns(deserialize_message(raw, QuaternionStamped))
+                  for raw in run['attitude/quaternion']]
+        assert stamps == [k * 100_000_000 for k in range(201)], stamps[:5]
+    for topic in runs[0]:
+        differing = [k for k, (a, b) in enumerate(zip(runs[0][topic], runs[1][topic]))
+                     if a != b]
+        assert not differing, f'{topic}: samples {differing[:5]} differ'
 
 
 def test_torque_flood_neither_crashes_nor_corrupts_the_state():
