@@ -105,7 +105,8 @@ class AttitudeNode(Node):
         self.add_post_set_parameters_callback(self._apply_parameters)
         # The stepping timer runs on the steady clock: it must never wait on a /clock that this
         # node itself publishes (use_sim_time), nor jump with the system clock.
-        self._timer = self.create_timer(self._wake_period(), self._on_timer, clock=self._steady,
+        self._timer = self.create_timer(self._wake_period_ns() / NANOSECONDS_PER_SECOND,
+                                        self._on_timer, clock=self._steady,
                                         autostart=not self._paused)
         self._restart_pacing()
         self.get_logger().info(
@@ -127,16 +128,15 @@ class AttitudeNode(Node):
         return SetParametersResult(successful=True)
 
     def _apply_parameters(self, parameters):
-        if not hasattr(self, '_simulator'):
-            return  # still declaring: __init__ reads the values itself
+        # Registered after __init__ has read the declared values: only run-time changes.
         for parameter in parameters:
             name, value = parameter.name, validate_value(parameter.name, parameter.value)
             if name == 'publish_rate':
                 self._simulator.set_publish_rate(value)
-                self._timer.timer_period_ns = int(self._wake_period() * NANOSECONDS_PER_SECOND)
+                self._timer.timer_period_ns = self._wake_period_ns()
             elif name == 'real_time_factor':
                 self._real_time_factor = value
-                self._timer.timer_period_ns = int(self._wake_period() * NANOSECONDS_PER_SECOND)
+                self._timer.timer_period_ns = self._wake_period_ns()
                 self._restart_pacing()
             elif name == 'max_torque':
                 self._simulator.set_torque_limits(max_torque=value)
@@ -144,11 +144,12 @@ class AttitudeNode(Node):
                 self._simulator.set_torque_limits(
                     torque_timeout_ns=seconds_to_nanoseconds(value))
 
-    def _wake_period(self):
+    def _wake_period_ns(self):
         if self._real_time_factor == 0.0:
-            return 0.0
+            return 0
         publish_rate = self.get_parameter('publish_rate').value
-        return min(MAX_WAKE_PERIOD_S, 1.0 / (publish_rate * self._real_time_factor))
+        return int(min(MAX_WAKE_PERIOD_S, 1.0 / (publish_rate * self._real_time_factor)) *
+                   NANOSECONDS_PER_SECOND)
 
     # -- time ---------------------------------------------------------------------------------
     def _restart_pacing(self):

@@ -102,7 +102,7 @@ class AttitudeSimulator:
             raise ValueError('integration_step_ns must be a positive integer')
         self._torque_timeout_ns = int(config.torque_timeout_ns)
         self._max_torque = float(config.max_torque)
-        self.set_publish_rate(config.publish_rate)
+        self._publish_rate = self._checked_rate(config.publish_rate)
         self.reset()
 
     # -- state -----------------------------------------------------------------------------
@@ -144,14 +144,17 @@ class AttitudeSimulator:
         Sample instants stay multiples of the new period counted from t = 0; the next one is
         the first at or after the current time that has not been produced yet.
         """
+        self._publish_rate = self._checked_rate(publish_rate)
+        # Never schedule into the past: the state is already at time_ns.
+        self._schedule_sample(self._first_sample_index_after(
+            max(self._last_sample_ns, self._time_ns - 1)))
+
+    @staticmethod
+    def _checked_rate(publish_rate):
         rate = Fraction(publish_rate)
         if not rate > 0:
             raise ValueError('publish_rate must be positive')
-        self._publish_rate = rate
-        if hasattr(self, '_time_ns'):
-            # Never schedule into the past: the state is already at time_ns.
-            self._schedule_sample(self._first_sample_index_after(
-                max(self._last_sample_ns, self._time_ns - 1)))
+        return rate
 
     def set_torque_limits(self, max_torque=None, torque_timeout_ns=None):
         """Change the saturation (N m, 0 = none) and/or the timeout (ns, 0 = hold forever)."""
