@@ -3,6 +3,7 @@
 """Quaternion <-> DCM / rotation matrix, elementary matrices and validation."""
 
 import math
+import warnings
 
 from attitude_sim import rotations as rot
 from attitude_sim.rotations._dispatch import NUMPY
@@ -33,9 +34,36 @@ def test_rotation_matrix_is_scipys_and_dcm_its_transpose():
     R = rot.quaternion_to_rotation_matrix(Q[:5000])
     np.testing.assert_allclose(R, Rotation.from_quat(Q[:5000]).as_matrix(), rtol=0, atol=1e-15)
     np.testing.assert_array_equal(rot.quaternion_to_dcm(Q[:5000]), np.swapaxes(R, 1, 2))
-    np.testing.assert_allclose(rot.quaternion_to_dcm(Q[7]), R[7].T, rtol=0, atol=1e-16)
+    # One rotation (floats, 1 - 2 (y^2 + z^2) / |q|^2) and a batch (BLAS, (w^2 + x^2 - y^2 - z^2)
+    # / |q|^2) round differently: each is within 4 ulp of the exact matrix.
+    for index in range(200):
+        np.testing.assert_allclose(rot.quaternion_to_dcm(Q[index]), R[index].T, rtol=0,
+                                   atol=1e-15)
     # Any non-zero norm is the same rotation.
     np.testing.assert_allclose(rot.quaternion_to_dcm(-4.0 * Q[7]), R[7].T, rtol=0, atol=1e-15)
+
+
+def test_any_norm_of_q_gives_the_same_matrix_one_by_one_and_in_a_batch():
+    # Scales outside the batch path's range (|q|^2 beyond 1e+-150) go through the rescaling
+    # fallback; inside it, through the quadratic form. Rows of both kinds in one batch.
+    q = Q[:60]
+    expected = rot.quaternion_to_dcm(q)
+    scales = np.tile([1e-200, 1e-80, 1e-3, 7.0, 1e80, 1e200], 10)
+    np.testing.assert_allclose(rot.quaternion_to_dcm(q * scales[:, None]), expected, rtol=0,
+                               atol=1e-15)
+    for row, scale, matrix in zip(q, scales, expected):
+        np.testing.assert_allclose(rot.quaternion_to_dcm(row * scale), matrix, rtol=0,
+                                   atol=1e-15)
+        np.testing.assert_allclose(rot.quaternion_to_rotation_matrix(row * scale), matrix.T,
+                                   rtol=0, atol=1e-15)
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')  # refused, without numpy's overflow/divide warnings
+        for bad in (0.0, math.nan, math.inf, 1e300):
+            batch = q.copy()
+            batch[17] = bad if bad != 1e300 else [1e300, 0.0, 0.0, math.inf]
+            with pytest.raises(ValueError, match='index 17'):
+                rot.quaternion_to_dcm(batch)
+        assert rot.quaternion_to_dcm(np.zeros((0, 4))).shape == (0, 3, 3)
 
 
 def test_quaternion_dcm_round_trip_of_1e5_rotations():

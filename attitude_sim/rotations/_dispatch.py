@@ -20,11 +20,13 @@ Branches inside a kernel use ``xp.where`` (both sides are evaluated: a plain ``i
 ``numpy.where`` for columns), so a kernel must keep both sides finite. Two functions of the
 numpy backend are not numpy's own, because those are scalar loops here (~10-15 ns per element
 against ~1 ns for SIMD ones): ``cos_sin`` takes both from one ``tan`` of the half angle, and
-``hypot`` is ``sqrt(a^2 + b^2)`` on inputs scaled so that the squares stay finite.
+``hypot`` is ``sqrt(a^2 + b^2)`` (and ``norm`` is ``sqrt(a^2 + b^2 + c^2)``) on inputs scaled
+so that the squares stay finite.
 
 """
 
 import cmath
+import functools
 import math
 import types
 
@@ -39,6 +41,9 @@ SAFE_NORM = (1e-75, 1e75)
 
 #: Rows per chunk of a batch: 8192 rows x ~20 temporaries of 8 bytes stay within a core's L2.
 CHUNK = 8192
+
+# Outputs up to this many columns are written column by column (see evaluate).
+_STRIDED_WIDTH = 4
 
 
 def _select(condition, if_true, if_false):
@@ -56,6 +61,17 @@ def _choose(index, builders, arguments):
 def _choose_columns(index, builders, arguments):
     candidates = [build(*arguments) for build in builders]
     return tuple(np.choose(index, column) for column in zip(*candidates))
+
+
+def _first_nonzero(*values):
+    return next(filter(None, values), values[-1])  # 0.0 and -0.0 are false
+
+
+def _numpy_first_nonzero(*values):
+    chosen = values[-1]
+    for value in values[-2::-1]:
+        chosen = np.where(value != 0.0, value, chosen)
+    return chosen
 
 
 def _cos_sin(angle):
@@ -79,6 +95,11 @@ def _numpy_hypot(a, b):
     return np.sqrt(a * a + b * b)
 
 
+def _numpy_norm(a, b, c):
+    # |(a, b, c)| in one pass: cheaper than two hypots (one sqrt); the same scaling argument.
+    return np.sqrt(a * a + b * b + c * c)
+
+
 def _numpy_rect(radius, angle):
     cosine, sine = _numpy_cos_sin(angle)
     out = np.empty(np.broadcast(radius, angle).shape, dtype=complex)
@@ -89,17 +110,18 @@ def _numpy_rect(radius, angle):
 
 #: Backend for one rotation: plain floats and the ``math`` module.
 MATH = types.SimpleNamespace(
-    cos_sin=_cos_sin, sqrt=math.sqrt, atan2=math.atan2, hypot=math.hypot, modulus=abs,
-    fabs=abs, maximum=max, phase=cmath.phase, rect=cmath.rect,
-    where=_select, argmax=_argmax, choose=_choose)
+    cos_sin=_cos_sin, sqrt=math.sqrt, atan2=math.atan2, hypot=math.hypot, norm=math.hypot,
+    modulus=abs, fabs=abs, largest=max, phase=cmath.phase, rect=cmath.rect,
+    where=_select, first_nonzero=_first_nonzero, argmax=_argmax, choose=_choose)
 
 #: Backend for a batch: numpy columns. ``choose(index, builders, arguments)`` returns
 #: ``builders[index](*arguments)`` per row: ``MATH`` calls only the chosen builder, ``NUMPY``
 #: calls them all and picks per row.
 NUMPY = types.SimpleNamespace(
     cos_sin=_numpy_cos_sin, sqrt=np.sqrt, atan2=np.arctan2, hypot=_numpy_hypot,
-    modulus=lambda z: _numpy_hypot(z.real, z.imag),
-    fabs=np.abs, maximum=np.maximum, phase=np.angle, rect=_numpy_rect, where=np.where,
+    norm=_numpy_norm, modulus=lambda z: _numpy_hypot(z.real, z.imag),
+    fabs=np.abs, largest=lambda *values: functools.reduce(np.maximum, values), phase=np.angle,
+    rect=_numpy_rect, where=np.where, first_nonzero=_numpy_first_nonzero,
     argmax=lambda values: np.argmax(np.stack(values), axis=0), choose=_choose_columns)
 
 
@@ -139,12 +161,11 @@ def finite_rows(value, shape, name):
         # sum() is NaN or inf if an entry is (or if huge entries overflow: then look closer).
         if not math.isfinite(sum(values)) and not all(map(math.isfinite, values)):
             raise ValueError(f'{name} has non-finite entries: {values}')
-    else:
+    elif not np.isfinite(values).all():  # one pass over the batch when all is well
         bad = ~np.isfinite(values).all(axis=1)
-        if bad.any():
-            index = int(np.argmax(bad))
-            raise ValueError(f'{name}: {int(bad.sum())} of {count} rows have non-finite entries '
-                             f'(first at index {index}: {values[index].tolist()})')
+        index = int(np.argmax(bad))
+        raise ValueError(f'{name}: {int(bad.sum())} of {count} rows have non-finite entries '
+                         f'(first at index {index}: {values[index].tolist()})')
     return values, count
 
 
@@ -166,7 +187,14 @@ def nonzero_rows(value, shape, name, what):
                 raise ValueError(f'{name} has zero norm: not a {what}')
             values = [v / norm for v in values]
         return values, count
-    norm = np.sqrt(np.einsum('ij,ij->i', values, values))
+    # NaN or inf anywhere makes min() or max() of the squared norms fail the range test; only
+    # then is each row looked at (two reductions instead of a sqrt, two compares and any()).
+    # The squares summed by BLAS: as fast as einsum for 4 columns, 1.7x faster for 3.
+    with np.errstate(over='ignore', invalid='ignore'):  # such rows are looked at below
+        squares = np.square(values) @ np.ones(values.shape[1])
+    if count == 0 or squares.min() > SAFE_NORM[0] ** 2 and squares.max() < SAFE_NORM[1] ** 2:
+        return values, count
+    norm = np.sqrt(squares)
     unsafe = ~((norm > SAFE_NORM[0]) & (norm < SAFE_NORM[1]))
     if unsafe.any():
         norm = np.array([math.hypot(*row) for row in values[unsafe].tolist()])
@@ -219,6 +247,9 @@ def evaluate(kernel, inputs, widths, count):
 
     """
     outputs = [np.empty((count, width)) for width in widths]
+    # Wide outputs go through contiguous rows and one transposing copy: writing 9 columns of a
+    # (N, 9) array one by one (a 72-byte stride) costs 2.5x as much; up to 4 columns, it does not.
+    staging = np.empty((max(widths), min(CHUNK, count))) if max(widths) > _STRIDED_WIDTH else None
     for start in range(0, count, CHUNK):
         stop = min(start + CHUNK, count)
         columns = []
@@ -228,9 +259,12 @@ def evaluate(kernel, inputs, widths, count):
                            if isinstance(values, np.ndarray) else values)
         results = iter(kernel(NUMPY, *columns))
         for output in outputs:
-            block = output[start:stop]
-            for column in range(output.shape[1]):
-                block[:, column] = next(results)
+            block, width = output[start:stop], output.shape[1]
+            targets = (staging[:width, :stop - start] if width > _STRIDED_WIDTH else block.T)
+            for row in targets:
+                row[...] = next(results)
+            if width > _STRIDED_WIDTH:
+                np.copyto(block, targets.T)
     return outputs
 
 

@@ -52,7 +52,7 @@ def quaternion_axis_angle_kernel(xp, x, y, z, w):
     """Return axis, angle and regime code (index into :data:`REGIMES`) of any non-zero ``q``."""
     # Booleans act as 0/1 below: a branch without a call where both sides are exact.
     sign = 1.0 - 2.0 * (w < 0.0)  # q and -q: take w >= 0, so that phi <= pi
-    norm = xp.hypot(xp.hypot(x, y), z)
+    norm = xp.norm(x, y, z)
     angle = 2.0 * xp.atan2(norm, w * sign)
     zero = angle < PHI_ZERO_TOLERANCE
     half_turn = math.pi - angle < PHI_PI_TOLERANCE
@@ -69,7 +69,7 @@ def quaternion_axis_angle_kernel(xp, x, y, z, w):
 def axis_angle_quaternion_kernel(xp, ax, ay, az, angle):
     """Return ``(a sin(phi/2), cos(phi/2))`` for any non-zero axis (normalised here)."""
     cosine, sine = xp.cos_sin(0.5 * angle)
-    scale = sine / xp.hypot(xp.hypot(ax, ay), az)
+    scale = sine / xp.norm(ax, ay, az)
     return ax * scale, ay * scale, az * scale, cosine
 
 
@@ -80,7 +80,7 @@ def _dcm_axis_angle_kernel(xp, *c):
 
 def _axis_angle_dcm_kernel(xp, ax, ay, az, angle):
     # The theorem as written, with 1 - cos(phi) = 2 sin^2(phi/2) (no cancellation at small phi).
-    norm = xp.hypot(xp.hypot(ax, ay), az)
+    norm = xp.norm(ax, ay, az)
     ax, ay, az = ax / norm, ay / norm, az / norm
     cosine, sine = xp.cos_sin(angle)
     half = xp.cos_sin(0.5 * angle)[1]
@@ -93,7 +93,7 @@ def _axis_angle_dcm_kernel(xp, ax, ay, az, angle):
 def _composite_kernel(xp, a1x, a1y, a1z, angle1, a2x, a2y, a2z, angle2):
     # The lecture's composition: cos(phi3/2) = c1 c2 - s1 s2 cos(gamma) and
     # a3 sin(phi3/2) = s1 c2 a1 + c1 s2 a2 + s1 s2 (a1 x a2), the Hamilton product q1 (x) q2.
-    n1, n2 = xp.hypot(xp.hypot(a1x, a1y), a1z), xp.hypot(xp.hypot(a2x, a2y), a2z)
+    n1, n2 = xp.norm(a1x, a1y, a1z), xp.norm(a2x, a2y, a2z)
     a1x, a1y, a1z, a2x, a2y, a2z = a1x / n1, a1y / n1, a1z / n1, a2x / n2, a2y / n2, a2z / n2
     c1, s1 = xp.cos_sin(0.5 * angle1)
     c2, s2 = xp.cos_sin(0.5 * angle2)
@@ -112,7 +112,7 @@ def _single_axis_angle(x, y, z, w):
     The fast path for one rotation: the same operations without the backend's ``where`` calls.
     """
     sign = -1.0 if w < 0.0 else 1.0
-    norm = math.hypot(math.hypot(x, y), z)
+    norm = math.hypot(x, y, z)
     angle = 2.0 * math.atan2(norm, w * sign)
     if angle < PHI_ZERO_TOLERANCE:
         return np.array((1.0, 0.0, 0.0)), 0.0, 'zero'
@@ -131,9 +131,13 @@ def _single_axis_angle_to_quaternion(axis, angle):
             or not isinstance(angle, float) or not math.isfinite(angle)):
         return None
     ax, ay, az = axis.tolist()
-    if not SAFE_NORM[0] < math.hypot(ax, ay, az) < SAFE_NORM[1]:
+    norm = math.hypot(ax, ay, az)
+    if not SAFE_NORM[0] < norm < SAFE_NORM[1]:
         return None
-    return np.array(axis_angle_quaternion_kernel(MATH, ax, ay, az, angle))
+    # The kernel's operations, with the norm of the range check (a tenth of the time).
+    half = 0.5 * angle
+    scale = math.sin(half) / norm
+    return np.array((ax * scale, ay * scale, az * scale, math.cos(half)))
 
 
 def _axis_angle_result(axis, angle, regime):

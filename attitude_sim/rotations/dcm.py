@@ -11,9 +11,10 @@ that reads a matrix checks this (:func:`validate_dcm` can project onto the rotat
 """
 
 import math
+import struct
 
 from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import MATH
+from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
 from attitude_sim.rotations.quaternion import canonical_kernel, checked_quaternions
 import numpy as np
 
@@ -31,7 +32,11 @@ class NotARotationError(ValueError):
 
 def rotation_matrix_kernel(xp, x, y, z, w):
     """Entries of ``R(q)``, row-major, for any non-zero ``q`` (normalised by ``2 / |q|^2``)."""
-    scale = 2.0 / (x * x + y * y + z * z + w * w)
+    return _rotation_matrix_entries(x, y, z, w, 2.0 / (x * x + y * y + z * z + w * w))
+
+
+def _rotation_matrix_entries(x, y, z, w, scale):
+    # scale = 2 / |q|^2, from the caller (the single path has |q| from its range check).
     xs, ys, zs = x * scale, y * scale, z * scale
     xx, yy, zz = x * xs, y * ys, z * zs
     xy, xz, yz = x * ys, x * zs, y * zs
@@ -81,13 +86,12 @@ def _dcm_quaternion_kernel(xp, *c):
 
 def _orthonormality_kernel(xp, c00, c01, c02, c10, c11, c12, c20, c21, c22):
     # max|C C^T - I| over the six distinct entries, and det C = r0 . (r1 x r2).
-    deviation = xp.maximum(
-        xp.maximum(xp.fabs(c00 * c00 + c01 * c01 + c02 * c02 - 1.0),
-                   xp.fabs(c10 * c10 + c11 * c11 + c12 * c12 - 1.0)),
-        xp.maximum(xp.fabs(c20 * c20 + c21 * c21 + c22 * c22 - 1.0),
-                   xp.maximum(xp.fabs(c00 * c10 + c01 * c11 + c02 * c12),
-                              xp.maximum(xp.fabs(c00 * c20 + c01 * c21 + c02 * c22),
-                                         xp.fabs(c10 * c20 + c11 * c21 + c12 * c22)))))
+    deviation = xp.largest(xp.fabs(c00 * c00 + c01 * c01 + c02 * c02 - 1.0),
+                           xp.fabs(c10 * c10 + c11 * c11 + c12 * c12 - 1.0),
+                           xp.fabs(c20 * c20 + c21 * c21 + c22 * c22 - 1.0),
+                           xp.fabs(c00 * c10 + c01 * c11 + c02 * c12),
+                           xp.fabs(c00 * c20 + c01 * c21 + c02 * c22),
+                           xp.fabs(c10 * c20 + c11 * c21 + c12 * c22))
     determinant = (c00 * (c11 * c22 - c12 * c21) - c01 * (c10 * c22 - c12 * c20)
                    + c02 * (c10 * c21 - c11 * c20))
     return deviation, determinant
@@ -119,7 +123,10 @@ def checked_matrices(matrix, name='C', tolerance=ORTHONORMALITY_TOLERANCE,
         False), or ``det <= 0``; the message names the first offending matrix and its defect.
 
     """
-    values, count = _dispatch.rows(matrix, _M, name)
+    if type(matrix) is np.ndarray and matrix.shape == _M and matrix.dtype is FLOAT64:
+        values, count = matrix.ravel().tolist(), None  # inlined: every one-matrix call
+    else:
+        values, count = _dispatch.rows(matrix, _M, name)
     if count is None:
         # sum() is NaN or inf if any entry is (or if huge entries overflow: then the
         # orthonormality check below refuses the matrix anyway).
@@ -181,11 +188,105 @@ def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
     return u @ vt
 
 
-def _quaternion_matrix(kernel, q):
+# R(q) as ten products p = (xx, yy, zz, ww, xy, xz, yz, wx, wy, wz) times a constant 10 x 9
+# matrix, over |q|^2: R00 = (ww + xx - yy - zz) / |q|^2, R01 = 2 (xy - wz) / |q|^2, ... A batch
+# then costs 4 numpy operations for the products and one BLAS product that also writes the
+# (N, 9) rows in place (a column-wise kernel costs 1.8x as much, half of it storing 9 strided
+# columns). C(q) = R(conj(q)) flips the signs of the w products.
+_PRODUCTS = ('xx', 'yy', 'zz', 'ww', 'xy', 'xz', 'yz', 'wx', 'wy', 'wz')
+_R_ENTRIES = (
+    {'ww': 1, 'xx': 1, 'yy': -1, 'zz': -1}, {'xy': 2, 'wz': -2}, {'xz': 2, 'wy': 2},
+    {'xy': 2, 'wz': 2}, {'ww': 1, 'xx': -1, 'yy': 1, 'zz': -1}, {'yz': 2, 'wx': -2},
+    {'xz': 2, 'wy': -2}, {'yz': 2, 'wx': 2}, {'ww': 1, 'xx': -1, 'yy': -1, 'zz': 1})
+
+
+def _quadratic_form(conjugate):
+    form = np.zeros((len(_PRODUCTS), len(_R_ENTRIES)))
+    for column, entry in enumerate(_R_ENTRIES):
+        for product, coefficient in entry.items():
+            flip = -1 if conjugate and product.startswith('w') and product != 'ww' else 1
+            form[_PRODUCTS.index(product), column] = flip * coefficient
+    return form
+
+
+_R_FORM, _C_FORM = _quadratic_form(False), _quadratic_form(True)
+
+
+def _quadratic_chunk(c, form, products, inverse, out):
+    # c: the chunk's quaternions as 4 (strided) rows; multiplying strided rows beats copying.
+    p = products[:, :c.shape[1]]
+    np.multiply(c, c, out=p[:4])
+    np.multiply(c[0], c[1:3], out=p[4:6])
+    np.multiply(c[1], c[2], out=p[6])
+    np.multiply(c[3], c[:3], out=p[7:])
+    np.divide(1.0, np.add.reduce(p[:4], axis=0, out=inverse), out=inverse)
+    p *= inverse
+    np.matmul(p.T, form, out=out)
+
+
+def _quadratic_matrices(q, form, check_norms):
+    """
+    ``R(q)`` or ``C(q)`` (by ``form``) of a float64 ``(N, 4)`` batch, ``(N, 3, 3)``.
+
+    With ``check_norms``, returns None if a quaternion's squared norm is non-finite or outside
+    ``SAFE_NORM**2`` (the caller then refuses or rescales it).
+    """
+    count = len(q)
+    matrices = np.empty((count, 9))
+    products = np.empty((len(_PRODUCTS), min(_dispatch.CHUNK, count)))
+    inverse_norms = np.empty(count)  # 1 / |q|^2, checked once at the end
+    with np.errstate(over='ignore', divide='ignore', invalid='ignore'):  # refused below
+        for start in range(0, count, _dispatch.CHUNK):
+            _quadratic_chunk(q[start:start + _dispatch.CHUNK].T, form, products,
+                             inverse_norms[start:start + _dispatch.CHUNK],
+                             matrices[start:start + _dispatch.CHUNK])
+    if check_norms and count and not (inverse_norms.min() > SAFE_NORM[0] ** 2
+                                      and inverse_norms.max() < SAFE_NORM[1] ** 2):
+        return None
+    return matrices.reshape(count, 3, 3)
+
+
+def _single_matrix_function(conjugate):
+    """
+    Build the one-quaternion fast path of ``R(q)`` (``C(q)`` if ``conjugate``).
+
+    The function takes one float64 quaternion with a norm in ``SAFE_NORM`` and returns its
+    matrix, or None for anything else (the general path then coerces or raises). Its names are
+    bound here (closure cells are read faster than globals).
+    """
+    sign = -1.0 if conjugate else 1.0
+    hypot, ndarray, float64, low, high = math.hypot, np.ndarray, FLOAT64, *SAFE_NORM
+    pack, entries = struct.Struct('9d').pack, _rotation_matrix_entries
+
+    def quaternion_matrix_single(q):
+        if type(q) is ndarray and q.shape == (4,) and q.dtype is float64:
+            x, y, z, w = q.tolist()
+            norm = hypot(x, y, z, w)
+            if low < norm < high:
+                # An array over the nine packed entries: numpy's cheapest 3x3 of nine floats
+                # (0.39 us; np.array + reshape 0.50 us).
+                return ndarray(_M, float64, bytearray(pack(*entries(
+                    sign * x, sign * y, sign * z, w, 2.0 / (norm * norm)))))
+        return None
+
+    return quaternion_matrix_single
+
+
+_SINGLE_R, _SINGLE_C = _single_matrix_function(False), _single_matrix_function(True)
+
+
+def _quaternion_matrix(q, conjugate):
+    """``R(q)`` (or ``C(q)`` if ``conjugate``) of one quaternion or a batch."""
+    form = _C_FORM if conjugate else _R_FORM
+    if type(q) is np.ndarray and q.dtype is FLOAT64 and q.ndim == 2 and q.shape[1] == 4:
+        matrices = _quadratic_matrices(q, form, True)
+        if matrices is not None:
+            return matrices
     values, count = checked_quaternions(q)
     if count is None:
+        kernel = dcm_kernel if conjugate else rotation_matrix_kernel
         return np.array(kernel(MATH, *values)).reshape(_M)
-    return _dispatch.evaluate(kernel, (values,), (9,), count)[0].reshape(-1, 3, 3)
+    return _quadratic_matrices(values, form, False)
 
 
 def quaternion_to_rotation_matrix(q):
@@ -207,7 +308,8 @@ def quaternion_to_rotation_matrix(q):
         Zero or non-finite ``q``.
 
     """
-    return _quaternion_matrix(rotation_matrix_kernel, q)
+    matrix = _SINGLE_R(q)
+    return _quaternion_matrix(q, conjugate=False) if matrix is None else matrix
 
 
 def quaternion_to_dcm(q):
@@ -229,7 +331,8 @@ def quaternion_to_dcm(q):
         Zero or non-finite ``q``.
 
     """
-    return _quaternion_matrix(dcm_kernel, q)
+    matrix = _SINGLE_C(q)
+    return _quaternion_matrix(q, conjugate=True) if matrix is None else matrix
 
 
 def rotation_matrix_to_quaternion(R):

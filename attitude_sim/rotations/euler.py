@@ -36,7 +36,6 @@ whole rotation, and ``return_singular=True`` reports the flag. Never NaN.
 
 """
 
-import cmath
 import math
 from typing import NamedTuple
 
@@ -138,51 +137,104 @@ def quaternion_euler_kernel(xp, seq, x, y, z, w):
     return first, middle, third, singular
 
 
-def _single_quaternion_to_euler(q, seq):
+def _single_quaternion_to_euler_function(seq):
     """
-    Run :func:`quaternion_euler_kernel` on one quaternion of floats with native branches.
+    Build the one-quaternion fast path of :func:`quaternion_euler_kernel` for ``seq``.
 
-    The per-sample fast path (nodes convert every published attitude): the same formulas
-    without the layers of the general path and the backend's ``where`` calls (half the time).
-    Returns None for anything but one finite, safely-scaled quaternion (a float64 array or a
-    tuple/list of Python floats): the general path then coerces the input or raises.
+    The per-sample path (nodes convert every published attitude): the kernel's formulas and
+    floating-point operations (``zp = a + ib``, ``zq = c + id`` written out: complex products
+    and moduli as CPython computes them) in real arithmetic with the sequence's axes bound,
+    without the general path's layers, complex objects or the backend's ``where`` calls. The
+    function ``(q, return_singular)`` returns what :func:`quaternion_to_euler` returns, or None
+    for anything but one finite, safely-scaled quaternion (a float64 array or a tuple/list of
+    Python floats): the general path then coerces the input or raises.
     """
-    if type(q) is np.ndarray and q.shape == (4,) and q.dtype is FLOAT64:
-        x, y, z, w = q.tolist()
-    elif type(q) in (tuple, list) and len(q) == 4 and all(type(v) is float for v in q):
-        x, y, z, w = q  # a state tuple or message fields: no array needed
-    else:
-        return None
-    if not SAFE_NORM[0] < math.hypot(x, y, z, w) < SAFE_NORM[1]:
-        return None
     first, second, _, other, parity, proper, sign3 = seq
-    v = (x, y, z)
-    z1 = w + 1j * v[first]
-    z2 = v[second] + 1j * (parity * v[other])
-    zp, zq = (z1, z2) if proper else (z1 - z2, z1 + z2)
-    size_p, size_q = abs(zp), abs(zq)
-    if proper:
-        middle = 2.0 * math.atan2(size_q, size_p)
-    else:
-        middle = math.atan2(2.0 * (z1 * z2.conjugate()).real, size_p * size_q)
-    if size_p < _LOCK_RATIO * size_q:
-        t1, t3, singular = cmath.phase(zq * zq), 0.0, True
-    elif size_q < _LOCK_RATIO * size_p:
-        t1, t3, singular = cmath.phase(zp * zp), 0.0, True
-    else:
-        t1, t3, singular = cmath.phase(zp * zq), sign3 * cmath.phase(zp * zq.conjugate()), False
-    return (np.array((t1 + _TAU * (t1 <= -math.pi), middle, t3 + _TAU * (t3 <= -math.pi))),
-            singular)
+    # Names the function uses, bound here: a closure cell is read faster than a global (or a
+    # module attribute), which is a tenth of this function's 1 us.
+    hypot, atan2, array, ndarray, float64 = math.hypot, math.atan2, np.array, np.ndarray, FLOAT64
+    low, high, ratio, tau, minus_pi = SAFE_NORM[0], SAFE_NORM[1], _LOCK_RATIO, _TAU, -math.pi
+
+    def quaternion_to_euler_single(q, return_singular):
+        if type(q) is ndarray and q.shape == (4,) and q.dtype is float64:
+            values = q.tolist()
+        elif type(q) in (tuple, list) and len(q) == 4 and all(type(v) is float for v in q):
+            values = q  # a state tuple or message fields: no array needed
+        else:
+            return None
+        w, z1_imag, z2_real, z2_imag = (values[3], values[first], values[second],
+                                        parity * values[other])
+        if proper:
+            a, b, c, d = w, z1_imag, z2_real, z2_imag
+        else:
+            a, b, c, d = w - z2_real, z1_imag - z2_imag, w + z2_real, z1_imag + z2_imag
+        size_p, size_q = hypot(a, b), hypot(c, d)
+        # |q| <= |P| + |Q| <= 2 |q|: the range check of checked_quaternions, up to a factor 2
+        # (and NaN or inf fail it).
+        if not low < size_p + size_q < high:
+            return None
+        if proper:
+            middle = 2.0 * atan2(size_q, size_p)
+        else:
+            middle = atan2(2.0 * (w * z2_real + z1_imag * z2_imag), size_p * size_q)
+        if size_p < ratio * size_q:
+            t1, t3, singular = atan2(c * d + d * c, c * c - d * d), 0.0, True
+        elif size_q < ratio * size_p:
+            t1, t3, singular = atan2(a * b + b * a, a * a - b * b), 0.0, True
+        else:
+            t1 = atan2(a * d + b * c, a * c - b * d)
+            t3, singular = sign3 * atan2(b * c - a * d, a * c + b * d), False
+        # atan2's -pi (from -0.0 or a tiny negative imaginary part) is +pi here.
+        angles = array((t1 + tau if t1 <= minus_pi else t1, middle,
+                        t3 + tau if t3 <= minus_pi else t3))
+        return (angles, singular) if return_singular else angles
+
+    return quaternion_to_euler_single
 
 
-def _single_euler_to_quaternion(angles, seq):
-    """Run :func:`euler_quaternion_kernel` on one float64 angle triple, else return None."""
-    if type(angles) is not np.ndarray or angles.shape != (3,) or angles.dtype is not FLOAT64:
-        return None
-    t1, t2, t3 = angles.tolist()
-    if not math.isfinite(t1 + t2 + t3):
-        return None
-    return np.array(euler_quaternion_kernel(MATH, seq, t1, t2, t3))
+_SINGLE_TO_EULER = {name: _single_quaternion_to_euler_function(row)
+                    for name, row in _TABLE.items()}
+
+
+def _single_euler_to_quaternion_function(seq):
+    """
+    Build the one-triple fast path of :func:`euler_quaternion_kernel` for ``seq``.
+
+    The kernel's operations in real arithmetic (``cmath.rect(r, a)`` is ``(r cos a, r sin a)``)
+    with the sequence bound, like :func:`_single_quaternion_to_euler_function`. The function
+    returns the quaternion of one finite float64 angle triple, or None for anything else.
+    """
+    first, second, _, other, parity, proper, sign3 = seq
+    slot = [0, 0, 0]  # where x, y, z are among (z1.imag, z2.real, parity z2.imag)
+    slot[first], slot[second], slot[other] = 0, 1, 2
+    slot_x, slot_y, slot_z = slot
+    cos, sin, isfinite, array, ndarray, float64 = (math.cos, math.sin, math.isfinite, np.array,
+                                                   np.ndarray, FLOAT64)
+
+    def euler_to_quaternion_single(angles):
+        if type(angles) is not ndarray or angles.shape != (3,) or angles.dtype is not float64:
+            return None
+        t1, t2, t3 = angles.tolist()
+        if not isfinite(t1 + t2 + t3):
+            return None
+        u, v = 0.5 * (t1 + sign3 * t3), 0.5 * (t1 - sign3 * t3)
+        half = 0.5 * t2
+        c2, s2 = cos(half), sin(half)
+        if proper:
+            z1_real, z1_imag, z2_real, z2_imag = c2 * cos(u), c2 * sin(u), s2 * cos(v), s2 * sin(v)
+        else:
+            p, q = c2 - s2, c2 + s2
+            zp_real, zp_imag, zq_real, zq_imag = p * cos(u), p * sin(u), q * cos(v), q * sin(v)
+            z1_real, z1_imag = 0.5 * (zq_real + zp_real), 0.5 * (zq_imag + zp_imag)
+            z2_real, z2_imag = 0.5 * (zq_real - zp_real), 0.5 * (zq_imag - zp_imag)
+        parts = (z1_imag, z2_real, parity * z2_imag)
+        return array((parts[slot_x], parts[slot_y], parts[slot_z], z1_real))
+
+    return euler_to_quaternion_single
+
+
+_SINGLE_TO_QUATERNION = {name: _single_euler_to_quaternion_function(row)
+                         for name, row in _TABLE.items()}
 
 
 def _dcm_euler_kernel(xp, seq, *c):
@@ -217,10 +269,14 @@ def euler_to_quaternion(angles, sequence='321'):
         Unknown sequence, non-finite angles or a wrong shape.
 
     """
-    seq = sequence_row(sequence)
-    fast = _single_euler_to_quaternion(angles, seq)
+    try:
+        single = _SINGLE_TO_QUATERNION[sequence]
+    except (KeyError, TypeError):  # not a sequence's name: sequence_row says why
+        single = None
+    fast = single(angles) if single else None
     if fast is not None:
         return fast
+    seq = sequence_row(sequence)
     values, count = _dispatch.finite_rows(angles, (3,), 'angles')
     if count is None:
         return np.array(euler_quaternion_kernel(MATH, seq, *values))
@@ -285,10 +341,14 @@ def quaternion_to_euler(q, sequence='321', return_singular=False):
         Unknown sequence, zero or non-finite ``q``.
 
     """
-    seq = sequence_row(sequence)
-    fast = _single_quaternion_to_euler(q, seq)
+    try:
+        single = _SINGLE_TO_EULER[sequence]
+    except (KeyError, TypeError):  # not a sequence's name: sequence_row says why
+        single = None
+    fast = single(q, return_singular) if single else None
     if fast is not None:
-        return fast if return_singular else fast[0]
+        return fast
+    seq = sequence_row(sequence)
     values, count = checked_quaternions(q)
     return _to_euler(quaternion_euler_kernel, seq, values, count, return_singular)
 

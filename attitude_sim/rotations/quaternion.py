@@ -45,7 +45,7 @@ def multiply_kernel(xp, px, py, pz, pw, qx, qy, qz, qw):
 
 def canonical_kernel(xp, x, y, z, w):
     """``q`` or ``-q``, whichever has ``w > 0`` (``w == 0``: first non-zero of x, y, z > 0)."""
-    leading = xp.where(w != 0.0, w, xp.where(x != 0.0, x, xp.where(y != 0.0, y, z)))
+    leading = xp.first_nonzero(w, x, y, z)
     sign = xp.where(leading < 0.0, -1.0, 1.0)
     return x * sign, y * sign, z * sign, w * sign
 
@@ -79,7 +79,7 @@ def _angle_between_kernel(xp, *components):
     # 2 atan2(|vector|, |scalar|) of the relative rotation: exact for tiny angles (no acos of a
     # number near 1), independent of the norms and of the signs of q1 and q2.
     rx, ry, rz, rw = _relative_kernel(xp, *components)
-    return (2.0 * xp.atan2(xp.hypot(xp.hypot(rx, ry), rz), xp.fabs(rw)),)
+    return (2.0 * xp.atan2(xp.norm(rx, ry, rz), xp.fabs(rw)),)
 
 
 def quaternion_multiply(p, q):

@@ -9,8 +9,10 @@ needs no regimes: only ``q -> -q`` is resolved (``w >= 0``, hence ``|v| <= pi``)
 
 """
 
+import math
+
 from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import MATH
+from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
 from attitude_sim.rotations.quaternion import checked_quaternions
 import numpy as np
 
@@ -20,7 +22,7 @@ _LONGEST = 1e150
 
 def _rotation_vector_kernel(xp, x, y, z, w):
     sign = xp.where(w < 0.0, -1.0, 1.0)  # w >= 0, so phi <= pi
-    norm = xp.hypot(xp.hypot(x, y), z)
+    norm = xp.norm(x, y, z)
     # a phi = epsilon phi / |epsilon|, phi = 2 atan2(|epsilon|, w); the identity maps to 0.
     defined = norm > 0.0
     scale = sign * xp.where(defined, 2.0 * xp.atan2(norm, w * sign), 0.0) / xp.where(
@@ -28,8 +30,25 @@ def _rotation_vector_kernel(xp, x, y, z, w):
     return x * scale + 0.0, y * scale + 0.0, z * scale + 0.0  # (+ 0.0: no -0.0)
 
 
+def _single_rotation_vector(q):
+    """
+    Run :func:`_rotation_vector_kernel` on one float64 quaternion with native branches.
+
+    The fast path for one rotation (no coercion layers, no backend ``where`` calls); returns
+    None unless ``q`` is a float64 array of shape (4,) with a norm in ``SAFE_NORM``.
+    """
+    if type(q) is np.ndarray and q.shape == (4,) and q.dtype is FLOAT64:
+        x, y, z, w = q.tolist()
+        if SAFE_NORM[0] < math.hypot(x, y, z, w) < SAFE_NORM[1]:
+            sign = -1.0 if w < 0.0 else 1.0
+            norm = math.hypot(x, y, z)
+            scale = sign * (2.0 * math.atan2(norm, w * sign)) / norm if norm > 0.0 else 0.0
+            return np.array((x * scale + 0.0, y * scale + 0.0, z * scale + 0.0))
+    return None
+
+
 def _rotation_vector_quaternion_kernel(xp, vx, vy, vz):
-    angle = xp.hypot(xp.hypot(vx, vy), vz)
+    angle = xp.norm(vx, vy, vz)
     # sin(phi/2) / phi -> 1/2 as phi -> 0; the quotient itself is exact down to the smallest phi.
     cosine, sine = xp.cos_sin(0.5 * angle)
     scale = xp.where(angle > 0.0, sine / xp.where(angle > 0.0, angle, 1.0), 0.5)
@@ -56,6 +75,9 @@ def quaternion_to_rotation_vector(q):
         Zero or non-finite ``q``.
 
     """
+    vector = _single_rotation_vector(q)
+    if vector is not None:
+        return vector
     values, count = checked_quaternions(q)
     if count is None:
         return np.array(_rotation_vector_kernel(MATH, *values))
