@@ -66,6 +66,16 @@ def test_any_norm_of_q_gives_the_same_matrix_one_by_one_and_in_a_batch():
         assert rot.quaternion_to_dcm(np.zeros((0, 4))).shape == (0, 3, 3)
 
 
+def test_one_matrix_is_an_ordinary_writable_array():
+    # The one-rotation path builds its array over a bytearray: it must behave like any other.
+    first, second = rot.quaternion_to_dcm(Q[3]), rot.quaternion_to_dcm(Q[3])
+    for matrix in (first, rot.quaternion_to_rotation_matrix(Q[3])):
+        assert matrix.shape == (3, 3) and matrix.dtype == np.float64
+        assert matrix.flags.c_contiguous and matrix.flags.writeable and matrix.flags.aligned
+    first[0, 0] = 2.0
+    assert second[0, 0] != 2.0 and not np.shares_memory(first, second)
+
+
 def test_quaternion_dcm_round_trip_of_1e5_rotations():
     C = rot.quaternion_to_dcm(Q)
     back = rot.dcm_to_quaternion(C)

@@ -254,6 +254,7 @@ def _single_matrix_function(conjugate):
     matrix, or None for anything else (the general path then coerces or raises). Its names are
     bound here (closure cells are read faster than globals).
     """
+    # C(q) = R(conj(q)) = R(x, y, z, -w): R is even in q, and (-x, -y, -z, w) = -(x, y, z, -w).
     sign = -1.0 if conjugate else 1.0
     hypot, ndarray, float64, low, high = math.hypot, np.ndarray, FLOAT64, *SAFE_NORM
     pack, entries = struct.Struct('9d').pack, _rotation_matrix_entries
@@ -266,7 +267,7 @@ def _single_matrix_function(conjugate):
                 # An array over the nine packed entries: numpy's cheapest 3x3 of nine floats
                 # (0.39 us; np.array + reshape 0.50 us).
                 return ndarray(_M, float64, bytearray(pack(*entries(
-                    sign * x, sign * y, sign * z, w, 2.0 / (norm * norm)))))
+                    x, y, z, sign * w, 2.0 / (norm * norm)))))
         return None
 
     return quaternion_matrix_single
