@@ -185,6 +185,10 @@ def test_one_rotation_path_agrees_with_the_batch_path(sequence):
         np.testing.assert_allclose(single, expected, rtol=0, atol=1e-15)
         assert single_flag == flag
         assert rot.quaternion_to_euler(list(row), sequence).shape == (3,)   # general path
+        floats, floats_flag = rot.quaternion_to_euler(tuple(row.tolist()), sequence,
+                                                      return_singular=True)  # the state tuple
+        np.testing.assert_array_equal(floats, single)
+        assert floats_flag == single_flag
     back = rot.euler_to_quaternion(angles, sequence)
     for row, expected in zip(angles, back):
         np.testing.assert_allclose(rot.euler_to_quaternion(row, sequence), expected, atol=1e-16)

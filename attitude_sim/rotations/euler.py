@@ -154,11 +154,13 @@ def _single_quaternion_to_euler_function(seq):
     # module attribute), which is a tenth of this function's 1 us.
     hypot, atan2, array, ndarray, float64 = math.hypot, math.atan2, np.array, np.ndarray, FLOAT64
     low, high, ratio, tau, minus_pi = SAFE_NORM[0], SAFE_NORM[1], _LOCK_RATIO, _TAU, -math.pi
+    four_floats = (float,) * 4
 
     def quaternion_to_euler_single(q, return_singular):
         if type(q) is ndarray and q.shape == (4,) and q.dtype is float64:
             values = q.tolist()
-        elif type(q) in (tuple, list) and len(q) == 4 and all(type(v) is float for v in q):
+        elif (type(q) in (tuple, list) and len(q) == 4
+              and (type(q[0]), type(q[1]), type(q[2]), type(q[3])) == four_floats):
             values = q  # a state tuple or message fields: no array needed
         else:
             return None
