@@ -60,7 +60,12 @@ def _inputs(count=None, seed=20260101):
 
 
 def _paired(ours, scipy, number, repeat):
-    """Best-of-``repeat`` us/call of both, alternating, so that load drift hits both alike."""
+    """
+    Best-of-``repeat`` us/call of both, alternating, so that load drift hits both alike.
+
+    Many short samples (a few ms each) rather than a few long ones: on a shared machine a burst
+    of load spoils a sample, and the best of many is likelier to have found a quiet moment.
+    """
     best_ours = best_scipy = float('inf')
     for _ in range(repeat):
         best_ours = min(best_ours, microseconds_per_call(ours, number, 1))
@@ -72,7 +77,7 @@ def _verdict(speedup, target):
     return ('met' if speedup >= target else 'NOT met') + f' (>= {target:g}x)'
 
 
-def single_rows(number=2000, repeat=9):
+def single_rows(number=1000, repeat=25):
     """Time one-rotation calls; return table rows."""
     rows = []
     for name, ours, scipy in _cases(*_inputs()):

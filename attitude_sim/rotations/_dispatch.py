@@ -12,9 +12,14 @@ functions of the backend ``xp``.
 - One rotation runs the kernel on plain Python floats with :data:`MATH` (the ``math`` module).
   numpy's per-call overhead on arrays of 3 to 9 elements (~1 us per operation) costs far more
   than the arithmetic, so this path creates no numpy temporaries; only the result is an array.
+  The conversions a node makes per sample (quaternion to Euler angles, DCM or rotation vector,
+  Euler angles or axis-angle to quaternion) also have a one-rotation function of their own in
+  their module: the kernel's operations with native branches (and, where that pays, its names
+  bound in a closure), about 1 us; the tests hold each to the batch path.
 - A batch runs the same kernel on numpy columns with :data:`NUMPY`, in chunks of
   :data:`CHUNK` rows (:func:`evaluate`), so that a formula's temporaries stay in the CPU cache;
-  on 1e5 rotations that is about twice as fast as whole-column temporaries.
+  on 1e5 rotations that is about twice as fast as whole-column temporaries. (Quaternion to
+  matrix batches instead go through one BLAS product: see :mod:`.dcm`.)
 
 Branches inside a kernel use ``xp.where`` (both sides are evaluated: a plain ``if`` for floats,
 ``numpy.where`` for columns), so a kernel must keep both sides finite. Two functions of the
