@@ -33,15 +33,16 @@ find_python() {
   return 1
 }
 
-# What the venv must hold: the whole pinned file, or with a system ROS only the non-ROS lines
-# (and colcon only when the system has none).
+# What the venv must hold: the whole pinned file, or with a system ROS the non-ROS lines except
+# numpy. /opt/ros/jazzy's message modules are compiled against the system numpy (1.26 on Ubuntu
+# 24.04) and refuse to load beside a numpy 2 ("compiled using NumPy 1.x cannot be run in
+# NumPy 2"); the pinned scipy, matplotlib and rosbags accept numpy 1.26. colcon comes from the
+# venv either way: the executables it installs then start with the venv's Python, which sees
+# both /opt/ros/jazzy and the venv's packages (with the system's colcon they would start with
+# /usr/bin/python3 and miss rosbags).
 venv_requirements() {
   if use_system_ros; then
-    if command -v colcon >/dev/null 2>&1; then
-      grep -v -i -E '^(ros-|colcon-)' "$REQUIREMENTS"
-    else
-      grep -v -i -E '^ros-' "$REQUIREMENTS"
-    fi
+    grep -v -i -E '^(ros-|numpy==)' "$REQUIREMENTS"
   else
     cat "$REQUIREMENTS"
   fi

@@ -143,7 +143,9 @@ def test_batch_cos_sin_is_accurate_everywhere():
                              [0.0, np.pi, -np.pi, 2.0 * np.pi, 0.5 * np.pi, 1e-300, 1e300]])
     cosine, sine = NUMPY.cos_sin(angles)
     np.testing.assert_allclose(cosine, np.cos(angles), rtol=0, atol=4e-16)
-    np.testing.assert_allclose(sine, np.sin(angles), rtol=4e-16, atol=1e-300)
+    # Relative 4e-16 with numpy 2.4's tan, 5.3e-16 with numpy 1.26's (Ubuntu 24.04's, which a
+    # /opt/ros/jazzy install uses): bound both.
+    np.testing.assert_allclose(sine, np.sin(angles), rtol=6e-16, atol=1e-300)
 
 
 def test_validate_dcm_accepts_rotations_unchanged():

@@ -111,7 +111,8 @@ def test_gimbal_lock_exactly_and_within_tolerance(sequence):
                 error = np.max(np.abs(rot.euler_to_dcm(result, sequence) - C))
                 assert error <= (3e-15 if not locked else 3e-15 + 2.1 * offset), (middle, offset)
                 turned = rot.quaternion_angle_between(q, rot.euler_to_quaternion(result, sequence))
-                assert np.max(turned) <= 1e-15 + 2.0 * offset, (middle, offset)
+                # (1.0e-15 seen with numpy 1.26's tan, 0.9e-15 with numpy 2.4's.)
+                assert np.max(turned) <= 1.5e-15 + 2.0 * offset, (middle, offset)
                 assert np.max(np.abs(result[:, 1] - inside)) < 1e-15 + 1e-7 * offset
                 if locked:
                     assert np.all(result[:, 2] == 0.0)

@@ -87,8 +87,9 @@ def _numpy_cos_sin(angle):
     # numpy's float64 sin and cos are scalar loops (~10 ns per element here), its tan is SIMD
     # (~1.3 ns): both from t = tan(angle / 2), cos = (1 - t)(1 + t) / (1 + t^2) and
     # sin = 2 t / (1 + t^2). Absolute error <= 4e-16 for any finite angle (tan reduces the
-    # argument exactly; the test suite checks it), relative error ~1e-16 for sin; only cos
-    # near +-pi/2 is merely absolute-accurate, which no formula here needs more than.
+    # argument exactly; the test suite checks it), relative error <= 6e-16 for sin (numpy 1.26's
+    # tan is a little less accurate than 2.4's); only cos near +-pi/2 is merely
+    # absolute-accurate, which no formula here needs more than.
     t = np.tan(0.5 * angle)
     scale = 1.0 / (1.0 + t * t)
     return (1.0 - t) * (1.0 + t) * scale, 2.0 * t * scale
