@@ -6,7 +6,8 @@
 # Idempotent: each step is skipped when its inputs have not changed, and it says so.
 #
 # What it writes, all inside this checkout: .venv/ (Python 3.11 venv; with /opt/ros/jazzy
-# present it sees the system packages and only adds the pinned non-ROS tools), build/,
+# present, a venv of the system Python that sees the system packages and adds the pinned
+# non-ROS ones), build/,
 # install/, log/. Outside it: pip's download cache (~/.cache/pip), as any pip install does.
 set -euo pipefail
 
@@ -34,15 +35,17 @@ find_python() {
 }
 
 # What the venv must hold: the whole pinned file, or with a system ROS the non-ROS lines except
-# numpy. /opt/ros/jazzy's message modules are compiled against the system numpy (1.26 on Ubuntu
-# 24.04) and refuse to load beside a numpy 2 ("compiled using NumPy 1.x cannot be run in
-# NumPy 2"); the pinned scipy, matplotlib and rosbags accept numpy 1.26. colcon comes from the
+# numpy, pip and setuptools. /opt/ros/jazzy's message modules are compiled against the system
+# numpy (1.26 on Ubuntu 24.04) and refuse to load beside a numpy 2 ("compiled using NumPy 1.x
+# cannot be run in NumPy 2"); the pinned scipy, matplotlib and rosbags accept numpy 1.26. The
+# pinned pip and setuptools are Python 3.11's (setuptools 65 cannot even be imported on 3.12):
+# the system's setuptools, which ROS builds with, builds the package. colcon comes from the
 # venv either way: the executables it installs then start with the venv's Python, which sees
 # both /opt/ros/jazzy and the venv's packages (with the system's colcon they would start with
 # /usr/bin/python3 and miss rosbags).
 venv_requirements() {
   if use_system_ros; then
-    grep -v -i -E '^(ros-|numpy==)' "$REQUIREMENTS"
+    grep -v -i -E '^(ros-|numpy==|pip==|setuptools==)' "$REQUIREMENTS"
   else
     cat "$REQUIREMENTS"
   fi
@@ -61,6 +64,11 @@ make_venv() {
     say "using ROS 2 Jazzy from /opt/ros/jazzy; venv (system site packages) for the test tools"
     rm -rf "$VENV"
     "$python" -m venv --system-site-packages "$VENV"
+    "$VENV/bin/python" -c 'import setuptools' 2>/dev/null || {
+      echo "setup: $python has no setuptools, which colcon builds the package with;" \
+        "install it (Ubuntu: sudo apt install python3-setuptools) and run make setup again" >&2
+      exit 1
+    }
   else
     python="$(find_python)" || {
       echo "setup: Python 3.11 is required (the ROS 2 Jazzy wheels on PyPI are cp311)" >&2

@@ -175,6 +175,20 @@ def test_sign_and_scale_of_q_do_not_matter(sequence):
 
 
 @pytest.mark.parametrize('sequence', SEQUENCES)
+def test_no_angle_is_negative_zero(sequence):
+    # Identity, half and quarter turns about the axes, with signed zeros in q: an angle of zero
+    # is +0.0 on both paths (a -0.0 would print as "-0" and flip copysign-based code).
+    values = (-1.0, -0.0, 0.0, 1.0)
+    grid = np.array([(x, y, z, w) for x in values for y in values for z in values
+                     for w in values if abs(x) + abs(y) + abs(z) + abs(w) > 0.0])
+    batch = rot.quaternion_to_euler(grid, sequence)
+    singles = np.array([rot.quaternion_to_euler(q, sequence) for q in grid])
+    for angles in (batch, singles):
+        assert not np.any((angles == 0.0) & np.signbit(angles)), grid[
+            np.any((angles == 0.0) & np.signbit(angles), axis=1)][:3]
+
+
+@pytest.mark.parametrize('sequence', SEQUENCES)
 def test_one_rotation_path_agrees_with_the_batch_path(sequence):
     q = np.vstack([random_quaternions(200, seed=37), [[0.0, 0.0, 0.0, 1.0]],
                    rot.euler_to_quaternion(_with_middle(_outer_angles(5, 38),

@@ -48,7 +48,8 @@ batch (``(N, 4)``, ``(N, 3, 3)``, ``(N, 3)``) and returns the matching shape. On
 plain-float path (``math`` module, no numpy temporaries), a batch vectorised numpy; both run the
 same formulas (see :mod:`attitude_sim.rotations._dispatch`), and the conversions nodes call per
 sample also have an inlined plain-float fast path checked against them. Single-rotation fast
-paths take float64 arrays; lists and other dtypes are accepted through the general path.
+paths take float64 arrays (quaternion to Euler angles also tuples or lists of Python floats);
+other lists and dtypes are accepted through the general path.
 
 """
 

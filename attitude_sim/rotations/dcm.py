@@ -240,8 +240,9 @@ def _quadratic_matrices(q, form, check_norms):
             _quadratic_chunk(q[start:start + _dispatch.CHUNK].T, form, products,
                              inverse_norms[start:start + _dispatch.CHUNK],
                              matrices[start:start + _dispatch.CHUNK])
-    if check_norms and count and not (inverse_norms.min() > SAFE_NORM[0] ** 2
-                                      and inverse_norms.max() < SAFE_NORM[1] ** 2):
+    # |q|^2 within SAFE_NORM**2 <=> 1 / |q|^2 within (1 / SAFE_NORM[1]**2, 1 / SAFE_NORM[0]**2).
+    if check_norms and count and not (inverse_norms.min() > 1.0 / SAFE_NORM[1] ** 2
+                                      and inverse_norms.max() < 1.0 / SAFE_NORM[0] ** 2):
         return None
     return matrices.reshape(count, 3, 3)
 

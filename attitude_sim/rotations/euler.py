@@ -134,17 +134,17 @@ def quaternion_euler_kernel(xp, seq, x, y, z, w):
     third = seq.sign3 * xp.phase(zp * zq.conjugate()) * (1.0 - singular)
     first = first + _TAU * (first <= -math.pi)
     third = third + _TAU * (third <= -math.pi)
-    return first, middle, third, singular
+    return first, middle + 0.0, third, singular
 
 
 def _single_quaternion_to_euler_function(seq):
     """
     Build the one-quaternion fast path of :func:`quaternion_euler_kernel` for ``seq``.
 
-    The per-sample path (nodes convert every published attitude): the kernel's formulas and
-    floating-point operations (``zp = a + ib``, ``zq = c + id`` written out: complex products
-    and moduli as CPython computes them) in real arithmetic with the sequence's axes bound,
-    without the general path's layers, complex objects or the backend's ``where`` calls. The
+    The per-sample path (nodes convert every published attitude): the kernel's formulas in
+    real arithmetic (``zp = a + ib``, ``zq = c + id`` written out; the same results to
+    round-off, the moduli from ``math.hypot``) with the sequence's axes bound, without the
+    general path's layers, complex objects or the backend's ``where`` calls. The
     function ``(q, return_singular)`` returns what :func:`quaternion_to_euler` returns, or None
     for anything but one finite, safely-scaled quaternion (a float64 array or a tuple/list of
     Python floats): the general path then coerces the input or raises.
@@ -186,9 +186,10 @@ def _single_quaternion_to_euler_function(seq):
         else:
             t1 = atan2(a * d + b * c, a * c - b * d)
             t3, singular = sign3 * atan2(b * c - a * d, a * c + b * d), False
-        # atan2's -pi (from -0.0 or a tiny negative imaginary part) is +pi here.
-        angles = array((t1 + tau if t1 <= minus_pi else t1, middle,
-                        t3 + tau if t3 <= minus_pi else t3))
+        # atan2's -pi (from -0.0 or a tiny negative imaginary part) is +pi here; + 0.0 turns
+        # a -0.0 angle into 0.0, as in the kernel.
+        angles = array((t1 + tau if t1 <= minus_pi else t1 + 0.0, middle + 0.0,
+                        t3 + tau if t3 <= minus_pi else t3 + 0.0))
         return (angles, singular) if return_singular else angles
 
     return quaternion_to_euler_single
@@ -207,7 +208,9 @@ def _single_euler_to_quaternion_function(seq):
     returns the quaternion of one finite float64 angle triple, or None for anything else.
     """
     first, second, _, other, parity, proper, sign3 = seq
-    slot = [0, 0, 0]  # where x, y, z are among (z1.imag, z2.real, parity z2.imag)
+    # Where x, y, z are among (z1.imag, z2.real, parity z2.imag): for '321' (first axis z,
+    # second y, other x) x = parity z2.imag, y = z2.real, z = z1.imag, so slot = [2, 1, 0].
+    slot = [0, 0, 0]
     slot[first], slot[second], slot[other] = 0, 1, 2
     slot_x, slot_y, slot_z = slot
     cos, sin, isfinite, array, ndarray, float64 = (math.cos, math.sin, math.isfinite, np.array,
