@@ -43,6 +43,12 @@ def run_node(program, make_node, parameter_errors=(), spin=rclpy.spin, args=None
         return 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # rclpy's SIGINT/SIGTERM handler shuts the context down, possibly while a callback is
+        # publishing: that publish then raises RCLError ("publisher's context is invalid").
+        # With the context gone this is the requested stop; with it valid, a real failure.
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.destroy_node()

@@ -57,6 +57,24 @@ def test_params_file_loads_and_signals_shut_down_cleanly(sig):
     assert 'inertia' not in err  # the file's values were accepted
 
 
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_signals_while_publishing_flat_out_shut_down_cleanly(sig):
+    # As fast as possible the node is inside publish() nearly all the time, so the signal
+    # handler's shutdown of the context usually lands in the middle of one: that must still be
+    # a quiet exit 0 (it once ended in "RCLError: Failed to publish: publisher's context is
+    # invalid" and status 1, caught by hand with ros2cli).
+    for attempt in range(4):
+        process = start_executable('attitude_node', '-p', 'real_time_factor:=0.0',
+                                   '-p', 'publish_clock:=true', '-p', 'publish_rate:=1000.0')
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
+            spin_until(executor, lambda: got.count('attitude/body_rates') >= 20, 20, 'samples')
+        returncode, _, err = stop(process, sig)
+        assert returncode == 0 and 'Traceback' not in err, (attempt, err[-2000:])
+
+
 def test_two_spacecraft_in_two_namespaces_do_not_clash():
     one = start_executable('attitude_node', '-r', '__ns:=/sat1', '-p', 'real_time_factor:=4.0',
                            '-p', 'initial_body_rates:=[0.1, 0.0, 0.0]')

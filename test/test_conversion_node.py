@@ -352,6 +352,34 @@ def test_installed_executable_in_a_namespace_with_a_remapped_input():
     assert returncode == 0, err
 
 
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
+    # The signal handler shuts the context down while the node is converting and publishing:
+    # exit 0 and no traceback (it once died with "publisher's context is invalid", status 1).
+    message = stamped(QuaternionStamped, 1, (0.1, 0.2, 0.3, 0.9))
+    for attempt in range(3):
+        process = start_executable('conversion_node')
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            got = Collector(probe, {PREFIX + 'euler_out': Vector3Stamped})
+            publisher = probe.create_publisher(QuaternionStamped, PREFIX + 'quaternion_in',
+                                               RELIABLE)
+            executor.add_node(probe)
+            spin_until(executor, lambda: publisher.get_subscription_count() > 0 and all(
+                s.get_publisher_count() > 0 for s in probe.subscriptions), TIMEOUT_S,
+                'the node, matched both ways')
+            for sent in range(6000):  # ~1 s of stream, the signal a third of the way in
+                publisher.publish(message)
+                if sent == 2000:
+                    spin_until(executor, lambda: got.count(PREFIX + 'euler_out') > 0,
+                               TIMEOUT_S, 'euler_out')
+                    process.send_signal(sig)
+                if sent % 100 == 0:
+                    executor.spin_once(timeout_sec=0)
+        _, err = process.communicate(timeout=TIMEOUT_S)
+        assert process.returncode == 0 and 'Traceback' not in err, (attempt, err[-2000:])
+
+
 def test_installed_executable_refuses_a_bad_sequence_with_one_line_and_exit_2():
     process = start_executable('conversion_node', '-p', 'sequence:=322')
     _, err = process.communicate(timeout=20)
