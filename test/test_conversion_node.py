@@ -10,6 +10,7 @@ returns the angles in the order of application (our digit order), which the topi
 
 import math
 import signal
+import time
 
 from attitude_sim.conversion_node import ConversionNode, ConversionParameterError
 from attitude_sim.rotations import EULER_SEQUENCES
@@ -365,14 +366,16 @@ def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
             publisher = probe.create_publisher(QuaternionStamped, PREFIX + 'quaternion_in',
                                                RELIABLE)
             executor.add_node(probe)
-            spin_until(executor, lambda: publisher.get_subscription_count() > 0 and all(
-                s.get_publisher_count() > 0 for s in probe.subscriptions), TIMEOUT_S,
-                'the node, matched both ways')
-            for sent in range(6000):  # ~1 s of stream, the signal a third of the way in
+            # Stream until the node answers: matched both ways (endpoints of the in-process
+            # nodes of earlier tests may linger in the graph, so counts alone would not say).
+            deadline = time.monotonic() + TIMEOUT_S
+            while got.count(PREFIX + 'euler_out') == 0:
+                assert time.monotonic() < deadline, 'no euler_out from the node'
                 publisher.publish(message)
-                if sent == 2000:
-                    spin_until(executor, lambda: got.count(PREFIX + 'euler_out') > 0,
-                               TIMEOUT_S, 'euler_out')
+                executor.spin_once(timeout_sec=0.001)
+            for sent in range(4000):  # the stream goes on; the signal lands in its middle
+                publisher.publish(message)
+                if sent == 1000:
                     process.send_signal(sig)
                 if sent % 100 == 0:
                     executor.spin_once(timeout_sec=0)
