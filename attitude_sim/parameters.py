@@ -24,6 +24,17 @@ INITIAL_ATTITUDE_AGREEMENT = 1e-9
 QUATERNION_NORM_TOLERANCE = 1e-6
 
 
+# `ros2 param dump` writes an unset parameter as `null`, which rcl's YAML parser reads back as
+# the string 'null': for a parameter without a default that means "not given", so that a dumped
+# file loads again.
+_DUMPED_NULLS = ('null', 'Null', 'NULL', '~')
+
+
+def is_dumped_null(value):
+    """Return True for what a dumped ``null`` reloads as (the string ``'null'``, ``'~'``)."""
+    return type(value) is str and value in _DUMPED_NULLS
+
+
 class ParameterError(ValueError):
     """A parameter value that cannot be used: ``str()`` is one line naming it."""
 
@@ -111,12 +122,13 @@ def validate_value(name, value):
     Check one value against its spec and return it in canonical Python form.
 
     Unknown names are returned unchanged (the validator owns only its own parameters);
-    ``None`` means "not given" and is allowed only for parameters without a default.
+    ``None`` means "not given" and is allowed only for parameters without a default (for them,
+    a dumped ``null`` too: :func:`is_dumped_null`).
     """
     spec = SPECS.get(name)
     if spec is None:
         return value
-    if value is None:
+    if value is None or (spec.default is None and is_dumped_null(value)):
         if spec.default is not None:
             raise ParameterError(name, 'a value is required')
         return None

@@ -32,8 +32,8 @@ import sys
 
 from attitude_sim.control import SlewController
 from attitude_sim.node_main import run_node
-from attitude_sim.parameters import (attitude_from_parameters, ParameterError, SPECS,
-                                     validate_value)
+from attitude_sim.parameters import (attitude_from_parameters, is_dumped_null, ParameterError,
+                                     SPECS, validate_value)
 from attitude_sim.ros_messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                        vector3_values)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -76,8 +76,8 @@ def validate_controller_value(name, value):
     """
     if name not in PARAMETERS or name == 'inertia':
         return validate_value(name, value)  # the plant's own check for the shared name
-    limits = PARAMETERS[name][2]
-    if value is None:
+    default, _, limits = PARAMETERS[name][:3]
+    if value is None or (default is None and is_dumped_null(value)):
         return None
     if limits is None:
         count = 4 if name == 'target_quaternion' else 3

@@ -57,6 +57,46 @@ def test_params_file_loads_and_signals_shut_down_cleanly(sig):
     assert 'inertia' not in err  # the file's values were accepted
 
 
+def test_a_ros2_param_dump_file_loads_again(tmp_path):
+    # What `ros2 param dump /attitude_dynamics` writes (Jazzy ros2cli, checked by hand): every
+    # parameter under /**, the unset initial attitudes as null.
+    dump = tmp_path / 'dump.yaml'
+    dump.write_text("""/**:
+  ros__parameters:
+    body_frame_id: body
+    inertia:
+    - 0.185
+    - 0.144
+    - 0.061
+    inertial_frame_id: world
+    initial_body_rates:
+    - 0.0
+    - 0.02
+    - 0.0
+    initial_euler_321: null
+    initial_quaternion: null
+    integration_step: 0.001
+    integrator: rk4
+    max_torque: 0.0
+    publish_clock: false
+    publish_rate: 100.0
+    real_time_factor: 4.0
+    start_paused: false
+    start_type_description_service: true
+    torque_timeout: 0.0
+    use_sim_time: false
+""")
+    process = start_executable('attitude_node', '--params-file', str(dump))
+    with ros_context() as (context, executor):
+        probe = rclpy.create_node('probe', context=context)
+        executor.add_node(probe)
+        got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
+        spin_until(executor, lambda: got.count('attitude/body_rates') >= 3, 20, 'samples')
+    returncode, _, err = stop(process)
+    assert returncode == 0 and 'Traceback' not in err, err
+    assert got.messages['attitude/body_rates'][0].vector.y == 0.02
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_signals_while_publishing_flat_out_shut_down_cleanly(sig):
     # As fast as possible the node is inside publish() nearly all the time, so the signal

@@ -53,6 +53,18 @@ def test_integers_are_accepted_for_doubles():
     assert validate_value('inertia', [4, 7, 9]) == [4.0, 7.0, 9.0]
 
 
+def test_a_dumped_null_means_not_given_only_where_there_is_no_default():
+    # `ros2 param dump` writes unset parameters as null; rcl reads that back as 'null'.
+    for value in ('null', '~'):
+        assert validate_value('initial_quaternion', value) is None
+        assert validate_value('initial_euler_321', value) is None
+    assert validate_value('body_frame_id', 'null') == 'null'  # a frame may be called that
+    with pytest.raises(ParameterError, match='list'):
+        validate_value('initial_body_rates', 'null')
+    with pytest.raises(ParameterError, match='list'):
+        validate_value('initial_quaternion', 'none of these')
+
+
 def test_unknown_names_pass_through():
     assert validate_value('use_sim_time', True) is True
 

@@ -14,7 +14,8 @@ from attitude_sim.control import attitude_error, pd_gains, SlewController
 from attitude_sim.dynamics import Inertia
 from attitude_sim.parameters import ParameterError
 from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
-from attitude_sim.slew_controller import SlewControllerNode, target_from
+from attitude_sim.slew_controller import (SlewControllerNode, target_from,
+                                          validate_controller_value)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
@@ -134,6 +135,10 @@ def test_target_parameters_follow_the_either_or_rule():
     assert target_from(None, None) == (0.0, 0.0, 0.0, 1.0)
     with pytest.raises(ParameterError, match="'target_euler_321'.*disagrees"):
         target_from([0.0, 0.0, 0.0, 1.0], [0.1, -0.2, 0.3])
+    # A `ros2 param dump` file writes the unset one as null, read back as the string 'null'.
+    assert validate_controller_value('target_quaternion', 'null') is None
+    with pytest.raises(ParameterError, match='natural_frequency'):
+        validate_controller_value('natural_frequency', 'null')
 
 
 def test_node_pairs_states_by_stamp_and_answers_each_with_a_stamped_torque():
