@@ -25,6 +25,22 @@ PARAMS_FILE = ROOT / 'install' / 'attitude_sim' / 'share' / 'attitude_sim' / 'co
     'attitude_sim.yaml'
 
 
+def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
+    """
+    Start attitude_node with ``arguments``, take ``samples`` messages of ``topic``, signal it.
+
+    Returns ``(messages, returncode, stderr)``.
+    """
+    process = start_executable('attitude_node', *arguments)
+    with ros_context() as (context, executor):
+        probe = rclpy.create_node('probe', context=context)
+        executor.add_node(probe)
+        got = Collector(probe, {topic: kind})
+        spin_until(executor, lambda: got.count(topic) >= samples, 20, f'{samples} on {topic}')
+    returncode, _, err = stop(process, sig)
+    return got.messages[topic], returncode, err
+
+
 @pytest.mark.parametrize('arguments, fragment', [
     (['-p', 'inertia:=[1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]'], "'inertia'"),
     (['-p', 'inertia:=[1.0, 1.0, 3.0]'], 'triangle'),
@@ -44,14 +60,9 @@ def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment)
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_params_file_loads_and_signals_shut_down_cleanly(sig):
-    process = start_executable('attitude_node', '--params-file', str(PARAMS_FILE),
-                               '-p', 'real_time_factor:=4.0')
-    with ros_context() as (context, executor):
-        probe = rclpy.create_node('probe', context=context)
-        executor.add_node(probe)
-        got = Collector(probe, {'attitude/quaternion': QuaternionStamped})
-        spin_until(executor, lambda: got.count('attitude/quaternion') >= 5, 20, 'samples')
-    returncode, _, err = stop(process, sig)
+    _, returncode, err = run_until(['--params-file', str(PARAMS_FILE), '-p',
+                                    'real_time_factor:=4.0'], 'attitude/quaternion',
+                                   QuaternionStamped, 5, sig)
     assert returncode == 0, err
     assert 'Traceback' not in err
     assert 'inertia' not in err  # the file's values were accepted
@@ -86,15 +97,10 @@ def test_a_ros2_param_dump_file_loads_again(tmp_path):
     torque_timeout: 0.0
     use_sim_time: false
 """)
-    process = start_executable('attitude_node', '--params-file', str(dump))
-    with ros_context() as (context, executor):
-        probe = rclpy.create_node('probe', context=context)
-        executor.add_node(probe)
-        got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
-        spin_until(executor, lambda: got.count('attitude/body_rates') >= 3, 20, 'samples')
-    returncode, _, err = stop(process)
+    rates, returncode, err = run_until(['--params-file', str(dump)], 'attitude/body_rates',
+                                       Vector3Stamped, 3)
     assert returncode == 0 and 'Traceback' not in err, err
-    assert got.messages['attitude/body_rates'][0].vector.y == 0.02
+    assert rates[0].vector.y == 0.02
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
@@ -104,14 +110,9 @@ def test_signals_while_publishing_flat_out_shut_down_cleanly(sig):
     # a quiet exit 0 (it once ended in "RCLError: Failed to publish: publisher's context is
     # invalid" and status 1, caught by hand with ros2cli).
     for attempt in range(4):
-        process = start_executable('attitude_node', '-p', 'real_time_factor:=0.0',
-                                   '-p', 'publish_clock:=true', '-p', 'publish_rate:=1000.0')
-        with ros_context() as (context, executor):
-            probe = rclpy.create_node('probe', context=context)
-            executor.add_node(probe)
-            got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
-            spin_until(executor, lambda: got.count('attitude/body_rates') >= 20, 20, 'samples')
-        returncode, _, err = stop(process, sig)
+        _, returncode, err = run_until(['-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
+                                        '-p', 'publish_rate:=1000.0'], 'attitude/body_rates',
+                                       Vector3Stamped, 20, sig)
         assert returncode == 0 and 'Traceback' not in err, (attempt, err[-2000:])
 
 
