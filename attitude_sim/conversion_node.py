@@ -306,7 +306,8 @@ def spin(node):
         while node.context.ok():
             executor.spin_once(timeout_sec=SPIN_WAKE_S)
     finally:
-        executor.remove_node(node)
+        # Shut down, not just remove the node: see node_main.spin_until_shutdown.
+        executor.shutdown(timeout_sec=1.0)
 
 
 def main(args=None):

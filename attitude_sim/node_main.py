@@ -11,10 +11,26 @@ import sys
 
 import rclpy
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
 
-def run_node(program, make_node, parameter_errors=(), spin=rclpy.spin, args=None):
+def spin_until_shutdown(node, executor=None):
+    """
+    Spin ``node`` on ``executor`` (a new ``SingleThreadedExecutor`` by default) until shutdown.
+
+    The executor is shut down on the way out, before the caller destroys the node: an
+    executor that still holds the node's entities (a waitable it yielded, a callback it was
+    running when the signal came) can keep ``destroy_node()`` waiting for them for ever.
+    """
+    executor = SingleThreadedExecutor(context=node.context) if executor is None else executor
+    executor.add_node(node)
+    try:
+        executor.spin()
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+
+
+def run_node(program, make_node, parameter_errors=(), spin=spin_until_shutdown, args=None):
     """
     Run the node ``make_node()`` until shutdown and return the process exit status.
 
@@ -28,7 +44,7 @@ def run_node(program, make_node, parameter_errors=(), spin=rclpy.spin, args=None
     parameter_errors : tuple of type
         The node's own exceptions for refused parameters.
     spin : callable
-        ``spin(node)``; rclpy's by default.
+        ``spin(node)``; :func:`spin_until_shutdown` by default.
     args : list of str, optional
         Command-line arguments for ``rclpy.init``.
 
