@@ -7,11 +7,29 @@ Init, construct, spin; Ctrl-C, SIGTERM and an external shutdown end quietly with
 start-up parameter the node refuses is one line on stderr and status 2, never a traceback.
 """
 
+import signal
 import sys
+import time
 
 import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+
+# How long an error in the spin may wait for a signal's shutdown of the context to show, s.
+SHUTDOWN_GRACE_S = 1.0
+
+
+def _context_shuts_down(timeout_s):
+    deadline = time.monotonic() + timeout_s
+    try:
+        while rclpy.ok():
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.01)
+    except KeyboardInterrupt:  # the signal's own, delivered late: it was the signal
+        pass
+    return True
 
 
 def spin_until_shutdown(node, executor=None):
@@ -49,10 +67,22 @@ def run_node(program, make_node, parameter_errors=(), spin=spin_until_shutdown, 
         Command-line arguments for ``rclpy.init``.
 
     """
+    spinning = False
+
+    def on_sigint(signum, frame):
+        # rclpy's handler, installed over this one by init(), runs first and calls this one:
+        # while spinning it is shutting the context down and the spin ends on its own, so a
+        # KeyboardInterrupt here would only land inside a callback (which the EventsExecutor
+        # then logs as a FATAL error with a stack). Before that, stop as Python would.
+        if not spinning:
+            raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, on_sigint)
     rclpy.init(args=args)
     node = None
     try:
         node = make_node()
+        spinning = True
         spin(node)
     except (ParameterException, *parameter_errors) as error:
         print(f'{program}: {error}', file=sys.stderr)
@@ -61,12 +91,20 @@ def run_node(program, make_node, parameter_errors=(), spin=spin_until_shutdown, 
         pass
     except RuntimeError:
         # rclpy's SIGINT/SIGTERM handler shuts the context down, possibly while a callback is
-        # publishing: that publish then raises RCLError ("publisher's context is invalid").
-        # With the context gone this is the requested stop; with it valid, a real failure.
-        if rclpy.ok():
+        # publishing (RCLError "publisher's context is invalid") or while the EventsExecutor
+        # hands a KeyboardInterrupt back to Python (a pybind11 cast error). That shutdown may
+        # still be under way here: once the context is gone this was the requested stop; if
+        # it stays valid, a real failure.
+        if not _context_shuts_down(SHUTDOWN_GRACE_S):
             raise
     finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            if node is not None:
+                node.destroy_node()
+            rclpy.try_shutdown()
+        except KeyboardInterrupt:
+            pass  # a second Ctrl-C (or the first, delivered late) cuts the clean-up short
+        # Stopping now: a signal still on its way must not turn the exit into a traceback.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
     return 0
