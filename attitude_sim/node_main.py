@@ -67,22 +67,10 @@ def run_node(program, make_node, parameter_errors=(), spin=spin_until_shutdown, 
         Command-line arguments for ``rclpy.init``.
 
     """
-    spinning = False
-
-    def on_sigint(signum, frame):
-        # rclpy's handler, installed over this one by init(), runs first and calls this one:
-        # while spinning it is shutting the context down and the spin ends on its own, so a
-        # KeyboardInterrupt here would only land inside a callback (which the EventsExecutor
-        # then logs as a FATAL error with a stack). Before that, stop as Python would.
-        if not spinning:
-            raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, on_sigint)
     rclpy.init(args=args)
     node = None
     try:
         node = make_node()
-        spinning = True
         spin(node)
     except (ParameterException, *parameter_errors) as error:
         print(f'{program}: {error}', file=sys.stderr)

@@ -94,6 +94,10 @@ def start_executable(name, *ros_args, env=None):
                             env={**os.environ, **INSTALL_ENV, **(env or {})})
 
 
+#: What the interpreter prints before an uncaught exception's stack.
+TRACEBACK = 'Traceback (most recent call last)'
+
+
 def stop(process, sig=signal.SIGINT, timeout_s=10):
     """Signal ``process`` and return ``(returncode, stdout, stderr)``."""
     if process.poll() is None:

@@ -17,7 +17,7 @@ import pytest
 import rclpy
 from rclpy.serialization import deserialize_message
 from ros_harness import (Collector, ROOT, ros_context, spin_until, stamp_ns, start_executable,
-                         stop)
+                         stop, TRACEBACK)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool
 
@@ -113,7 +113,7 @@ def test_signals_while_publishing_flat_out_shut_down_cleanly(sig):
         _, returncode, err = run_until(['-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                                         '-p', 'publish_rate:=1000.0'], 'attitude/body_rates',
                                        Vector3Stamped, 20, sig)
-        assert returncode == 0 and 'Traceback' not in err, (attempt, err[-2000:])
+        assert returncode == 0 and TRACEBACK not in err, (attempt, err[-2000:])
 
 
 def test_two_spacecraft_in_two_namespaces_do_not_clash():

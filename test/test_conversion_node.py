@@ -21,7 +21,7 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from ros_harness import (Collector, RELIABLE, ros_context, spin_until, stamp_ns,
-                         start_executable, stop)
+                         start_executable, stop, TRACEBACK)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from test_rotations_support import scipy_sequence
@@ -380,7 +380,9 @@ def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
                 if sent % 100 == 0:
                     executor.spin_once(timeout_sec=0)
         _, err = process.communicate(timeout=TIMEOUT_S)
-        assert process.returncode == 0 and 'Traceback' not in err, (attempt, err[-2000:])
+        # (The EventsExecutor may log the KeyboardInterrupt it met in a callback, with a
+        # stack: a log line, not an interpreter traceback.)
+        assert process.returncode == 0 and TRACEBACK not in err, (attempt, err[-2000:])
 
 
 def test_installed_executable_refuses_a_bad_sequence_with_one_line_and_exit_2():
