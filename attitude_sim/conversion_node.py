@@ -55,7 +55,7 @@ import functools
 import math
 import sys
 
-from attitude_sim.node_main import run_node
+from attitude_sim.node_main import run_node, spin_until_shutdown
 from attitude_sim.ros_messages import all_finite, set_quaternion, set_vector3
 from attitude_sim.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
                                     euler_to_quaternion, quaternion_canonical,
@@ -301,13 +301,7 @@ def spin(node):
         executor = EventsExecutor(context=node.context)
     except ImportError:
         executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    try:
-        while node.context.ok():
-            executor.spin_once(timeout_sec=SPIN_WAKE_S)
-    finally:
-        # Shut down, not just remove the node: see node_main.spin_until_shutdown.
-        executor.shutdown(timeout_sec=1.0)
+    spin_until_shutdown(node, executor, wake_s=SPIN_WAKE_S)
 
 
 def main(args=None):

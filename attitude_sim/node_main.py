@@ -32,18 +32,21 @@ def _context_shuts_down(timeout_s):
     return True
 
 
-def spin_until_shutdown(node, executor=None):
+def spin_until_shutdown(node, executor=None, wake_s=None):
     """
     Spin ``node`` on ``executor`` (a new ``SingleThreadedExecutor`` by default) until shutdown.
 
-    The executor is shut down on the way out, before the caller destroys the node: an
-    executor that still holds the node's entities (a waitable it yielded, a callback it was
-    running when the signal came) can keep ``destroy_node()`` waiting for them for ever.
+    ``wake_s``: wait at most this long per ``spin_once`` (None: until there is work), for an
+    executor that would otherwise miss the shutdown. The executor is shut down on the way
+    out, before the caller destroys the node: an executor that still holds the node's entities
+    (a waitable it yielded, a callback it was running when the signal came) can keep
+    ``destroy_node()`` waiting for them for ever.
     """
     executor = SingleThreadedExecutor(context=node.context) if executor is None else executor
     executor.add_node(node)
     try:
-        executor.spin()
+        while node.context.ok():
+            executor.spin_once(timeout_sec=wake_s)
     finally:
         executor.shutdown(timeout_sec=1.0)
 

@@ -266,10 +266,11 @@ def evaluate(kernel, inputs, widths, count):
         results = iter(kernel(NUMPY, *columns))
         for output in outputs:
             block, width = output[start:stop], output.shape[1]
-            targets = (staging[:width, :stop - start] if width > _STRIDED_WIDTH else block.T)
+            staged = width > _STRIDED_WIDTH
+            targets = staging[:width, :stop - start] if staged else block.T
             for row in targets:
                 row[...] = next(results)
-            if width > _STRIDED_WIDTH:
+            if staged:
                 np.copyto(block, targets.T)
     return outputs
 
