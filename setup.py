@@ -27,13 +27,13 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'attitude_node = attitude_sim.attitude_node:main',
-            'conversion_node = attitude_sim.conversion_node:main',
-            'attitude_convert = attitude_sim.convert_cli:main',
-            'slew_controller = attitude_sim.slew_controller:main',
-            'attitude_record = attitude_sim.recorder:main',
-            'attitude_plot = attitude_sim.plot:main',
-            'attitude_demo = attitude_sim.demo:main',
+            'attitude_node = attitude_sim.nodes.attitude_node:main',
+            'conversion_node = attitude_sim.nodes.conversion_node:main',
+            'attitude_convert = attitude_sim.tools.convert_cli:main',
+            'slew_controller = attitude_sim.nodes.slew_controller:main',
+            'attitude_record = attitude_sim.tools.recorder:main',
+            'attitude_plot = attitude_sim.tools.plot:main',
+            'attitude_demo = attitude_sim.tools.demo:main',
         ],
     },
 )

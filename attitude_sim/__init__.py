@@ -3,6 +3,8 @@
 """
 Spacecraft rigid-body attitude plant and attitude conversions for ROS 2 Jazzy.
 
-The math (``rotations``, ``dynamics``, ``integrators``, ``simulator``) imports numpy and scipy
-only; the nodes are thin rclpy shells around it.
+- :mod:`attitude_sim.core`: the math (rotations, dynamics, integrators, the simulator, pacing,
+  control laws); numpy and scipy only, no ROS.
+- :mod:`attitude_sim.nodes`: the ROS 2 nodes, thin rclpy shells around the core.
+- :mod:`attitude_sim.tools`: the command-line converter, the bag recorder, the plot, the demo.
 """

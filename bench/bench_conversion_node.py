@@ -19,8 +19,9 @@ Python process, ``--echo``) that republishes each ``QuaternionStamped`` unchange
 * a rate sweep, 2 to 8 kHz, of the echo with the node's ``spin()`` and of ``quaternion_in``:
   lossless while messages in = out.
 
-The node spins with rclpy's C++ EventsExecutor (:func:`attitude_sim.conversion_node.spin`) and
-reads its inputs with a depth-1000 queue; the echo rows separate those two effects: the stock
+The node spins with rclpy's C++ EventsExecutor
+(:func:`attitude_sim.nodes.conversion_node.spin`) and reads its inputs with a depth-1000
+queue; the echo rows separate those two effects: the stock
 ``rclpy.spin`` with the contract's depth 10, with depth 1000, and the node's ``spin()``.
 
 Run: ``source env.sh && python -m bench.bench_conversion_node [--seconds 5]``.
@@ -34,7 +35,7 @@ import sys
 import threading
 import time
 
-from attitude_sim.conversion_node import ConversionNode, INPUT_QOS, QOS, spin
+from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, QOS, spin
 from bench.common import microseconds_per_call, print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np

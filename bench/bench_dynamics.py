@@ -15,7 +15,7 @@ Basilisk). Printed tables, all baselines in the same run:
    reference over the run (sampled every 10 s), invariant drift, microseconds per step,
    simulated seconds per wall second; the same for ``solve_ivp`` and Basilisk. Problems:
    torque-free I = diag(4, 7, 9) kg m^2 (truth: Jacobi-elliptic rates and the quadrature
-   attitude of :mod:`attitude_sim.analytic`); a tumble next to the intermediate axis (same
+   attitude of :mod:`attitude_sim.core.analytic`); a tumble next to the intermediate axis (same
    truth); a full tensor with a constant body torque and a piecewise-constant body torque
    (truth: DOP853 at rtol 2.3e-14, restarted at every torque switch; its agreement with an
    independent fine integration is printed as the reference floor).
@@ -40,11 +40,11 @@ import subprocess
 import sys
 import time
 
-from attitude_sim.analytic import asymmetric_solution
-from attitude_sim.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
-                                   state_derivative)
-from attitude_sim.integrators import INTEGRATORS, make_stepper
-from attitude_sim.rotations import quaternion_angle_between, quaternion_to_rotation_matrix
+from attitude_sim.core.analytic import asymmetric_solution
+from attitude_sim.core.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
+                                        state_derivative)
+from attitude_sim.core.integrators import INTEGRATORS, make_stepper
+from attitude_sim.core.rotations import quaternion_angle_between, quaternion_to_rotation_matrix
 from bench.common import microseconds_per_call, print_table
 import numpy as np
 from scipy.integrate import solve_ivp

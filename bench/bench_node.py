@@ -24,8 +24,8 @@ import subprocess
 import time
 
 from ament_index_python.packages import get_package_prefix
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np

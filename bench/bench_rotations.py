@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Benchmark of :mod:`attitude_sim.rotations` against ``scipy.spatial.transform.Rotation``.
+Benchmark of :mod:`attitude_sim.core.rotations` against ``scipy.spatial.transform.Rotation``.
 
 Run ``python -m bench.bench_rotations`` from the repository root. Each row times the same
 conversion both ways in the same run (the baseline); targets: one rotation at least 10x faster

@@ -2,11 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 """Closed-form torque-free solutions against Euler's equations, a tight DOP853 and invariants."""
 
-from attitude_sim.analytic import (asymmetric_solution, axisymmetric_solution,
-                                   intermediate_axis_flip_period)
-from attitude_sim.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
-                                   state_derivative)
-from attitude_sim.rotations import quaternion_angle_between
+from attitude_sim.core.analytic import (asymmetric_solution, axisymmetric_solution,
+                                        intermediate_axis_flip_period)
+from attitude_sim.core.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
+                                        state_derivative)
+from attitude_sim.core.rotations import quaternion_angle_between
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp

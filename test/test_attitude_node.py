@@ -4,9 +4,9 @@
 
 import math
 
-from attitude_sim.attitude_node import AttitudeNode
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.attitude_node import AttitudeNode
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np

@@ -12,8 +12,8 @@ import math
 import signal
 import time
 
-from attitude_sim.conversion_node import ConversionNode, ConversionParameterError
-from attitude_sim.rotations import EULER_SEQUENCES
+from attitude_sim.core.rotations import EULER_SEQUENCES
+from attitude_sim.nodes.conversion_node import ConversionNode, ConversionParameterError
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest

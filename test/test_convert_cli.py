@@ -14,7 +14,7 @@ from pathlib import Path
 import subprocess
 import sys
 
-from attitude_sim.rotations import EULER_SEQUENCES
+from attitude_sim.core.rotations import EULER_SEQUENCES
 import numpy as np
 import pytest
 from ros_harness import EXECUTABLES, INSTALLED_SITE_PACKAGES
@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def run(*args, executable=None):
     """Run the CLI (the source tree's module unless ``executable``); return the process."""
     command = [str(executable)] if executable else [sys.executable, '-m',
-                                                    'attitude_sim.convert_cli']
+                                                    'attitude_sim.tools.convert_cli']
     # The source tree's module runs the sources; an installed script its own install.
     first = INSTALLED_SITE_PACKAGES if executable else ROOT
     env = {**os.environ, 'PYTHONPATH': os.pathsep.join(

@@ -16,7 +16,7 @@ import re
 import subprocess
 import time
 
-from attitude_sim.demo import SettlingMonitor
+from attitude_sim.tools.demo import SettlingMonitor
 import pytest
 from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT
 from scipy.spatial.transform import Rotation

@@ -4,9 +4,9 @@
 
 import math
 
-from attitude_sim.dynamics import (angular_momentum_body, angular_momentum_inertial, Inertia,
-                                   InertiaError, kinetic_energy, principal_axis_rates,
-                                   state_derivative)
+from attitude_sim.core.dynamics import (angular_momentum_body, angular_momentum_inertial, Inertia,
+                                        InertiaError, kinetic_energy, principal_axis_rates,
+                                        state_derivative)
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation

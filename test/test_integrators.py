@@ -9,13 +9,13 @@ responses and the theoretical orders of convergence.
 
 import math
 
-from attitude_sim.analytic import asymmetric_solution, intermediate_axis_flip_period
-from attitude_sim.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
-                                   state_derivative)
-from attitude_sim.integrators import (DEFAULT_INTEGRATION_STEP, DEFAULT_INTEGRATOR,
-                                      INTEGRATORS, make_stepper, step_source)
-from attitude_sim.rotations import (quaternion_angle_between, quaternion_conjugate,
-                                    quaternion_rotate_vector)
+from attitude_sim.core.analytic import asymmetric_solution, intermediate_axis_flip_period
+from attitude_sim.core.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
+                                        state_derivative)
+from attitude_sim.core.integrators import (DEFAULT_INTEGRATION_STEP, DEFAULT_INTEGRATOR,
+                                           INTEGRATORS, make_stepper, step_source)
+from attitude_sim.core.rotations import (quaternion_angle_between, quaternion_conjugate,
+                                         quaternion_rotate_vector)
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp

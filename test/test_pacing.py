@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Wall-clock pacing: exact, drift-free mapping and late-step counting."""
 
-from attitude_sim.pacing import Pacer
+from attitude_sim.core.pacing import Pacer
 import pytest
 
 HOUR_NS = 3600 * 10**9

@@ -4,8 +4,8 @@
 
 import math
 
-from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS, SPECS,
-                                     validate_value)
+from attitude_sim.nodes.parameters import (build_config, ParameterError, PARAMETERS, SPECS,
+                                           validate_value)
 import pytest
 
 

@@ -12,8 +12,8 @@ from pathlib import Path
 import signal
 
 from attitude_sim import plot
-from attitude_sim.attitude_node import AttitudeNode
-from attitude_sim.recorder import BagRecorder
+from attitude_sim.nodes.attitude_node import AttitudeNode
+from attitude_sim.tools.recorder import BagRecorder
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy

@@ -6,7 +6,7 @@ import math
 import warnings
 
 from attitude_sim import rotations as rot
-from attitude_sim.rotations._dispatch import NUMPY
+from attitude_sim.core.rotations._dispatch import NUMPY
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation

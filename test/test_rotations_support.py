@@ -3,7 +3,7 @@
 """
 Independent truth for the rotations tests: the lecture's matrices written out, scipy names.
 
-Nothing here calls :mod:`attitude_sim.rotations`: random rotations come from normalised
+Nothing here calls :mod:`attitude_sim.core.rotations`: random rotations come from normalised
 Gaussian 4-vectors (uniform on SO(3)), elementary matrices are typed from the lecture, and
 scipy's ``Rotation`` is the oracle (its quaternions are ``(x, y, z, w)`` like ours, its
 ``as_matrix()`` is ``R = C^T``, and its *uppercase* sequences are intrinsic, so ``'ZYX'`` is our

@@ -4,8 +4,8 @@
 
 import math
 
-from attitude_sim.dynamics import Inertia
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp

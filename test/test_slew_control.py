@@ -3,19 +3,19 @@
 """
 The slew controller: the control law by hand and in closed loop, and its node in-process.
 
-The closed loops run the pure :class:`attitude_sim.simulator.AttitudeSimulator` (no ROS), with
+The closed loops run the pure :class:`attitude_sim.core.simulator.AttitudeSimulator` (no ROS), with
 the command applied a few samples late as when the plant runs faster than real time; scipy's
 ``Rotation`` is the independent oracle for angles.
 """
 
 import math
 
-from attitude_sim.control import attitude_error, pd_gains, SlewController
-from attitude_sim.dynamics import Inertia
-from attitude_sim.parameters import ParameterError
-from attitude_sim.simulator import AttitudeSimulator, SimulatorConfig
-from attitude_sim.slew_controller import (SlewControllerNode, target_from,
-                                          validate_controller_value)
+from attitude_sim.core.control import attitude_error, pd_gains, SlewController
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.parameters import ParameterError
+from attitude_sim.nodes.slew_controller import (SlewControllerNode, target_from,
+                                                validate_controller_value)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
@@ -187,8 +187,8 @@ def test_node_pairs_states_by_stamp_and_answers_each_with_a_stamped_torque():
 def test_the_docstring_example_runs():
     import doctest
 
-    import attitude_sim.control
-    assert doctest.testmod(attitude_sim.control).failed == 0
+    import attitude_sim.core.control
+    assert doctest.testmod(attitude_sim.core.control).failed == 0
 
 
 @pytest.mark.parametrize('overrides, message', [

@@ -6,7 +6,7 @@ The attitude plant as a pure state machine: time, state, torque command, samples
 No ROS here: ``attitude_node`` translates messages and parameters into calls on
 :class:`AttitudeSimulator`, so the same torque schedule fed to either gives the same states.
 
-Conventions (see ``../shared/INTERFACE.md``): the state is ``q = (x, y, z, w)``, the body
+Conventions (see ``docs/interface.md``): the state is ``q = (x, y, z, w)``, the body
 frame's orientation in the inertial frame (``v_I = R(q) v_B``), and ``omega``, body rates in
 body axes, rad/s.
 
@@ -29,8 +29,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 import math
 
-from attitude_sim.integrators import make_stepper
-from attitude_sim.rotations import quaternion_rotate_vector, quaternion_to_euler
+from attitude_sim.core.integrators import make_stepper
+from attitude_sim.core.rotations import quaternion_rotate_vector, quaternion_to_euler
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
 
@@ -42,7 +42,7 @@ class SimulatorConfig:
 
     Attributes
     ----------
-    inertia : attitude_sim.dynamics.Inertia
+    inertia : attitude_sim.core.dynamics.Inertia
         Body inertia, kg m^2, in body axes.
     initial_quaternion : tuple of 4 float
         ``(x, y, z, w)``, unit norm.
@@ -51,7 +51,7 @@ class SimulatorConfig:
     integration_step_ns : int
         Fixed integration step, ns (> 0).
     integrator : str
-        A name from ``attitude_sim.integrators.INTEGRATORS``.
+        A name from ``attitude_sim.core.integrators.INTEGRATORS``.
     publish_rate : float
         Samples per second of simulation time (> 0).
     torque_timeout_ns : int

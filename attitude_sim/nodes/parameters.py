@@ -12,11 +12,11 @@ alike), then :func:`build_config` once for the cross-parameter checks. A bad val
 from dataclasses import dataclass
 import math
 
-from attitude_sim.dynamics import Inertia
-from attitude_sim.integrators import DEFAULT_INTEGRATION_STEP, DEFAULT_INTEGRATOR, INTEGRATORS
-from attitude_sim.rotations import (euler_to_quaternion, quaternion_angle_between,
-                                    quaternion_normalize)
-from attitude_sim.simulator import NANOSECONDS_PER_SECOND, SimulatorConfig
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.integrators import DEFAULT_INTEGRATION_STEP, DEFAULT_INTEGRATOR, INTEGRATORS
+from attitude_sim.core.rotations import (euler_to_quaternion, quaternion_angle_between,
+                                         quaternion_normalize)
+from attitude_sim.core.simulator import NANOSECONDS_PER_SECOND, SimulatorConfig
 
 # Two initial attitudes given together must agree to this angle, rad.
 INITIAL_ATTITUDE_AGREEMENT = 1e-9

@@ -11,9 +11,9 @@ needs no regimes: only ``q -> -q`` is resolved (``w >= 0``, hence ``|v| <= pi``)
 
 import math
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
-from attitude_sim.rotations.quaternion import checked_quaternions
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
 
 _V = (3,)

@@ -3,7 +3,7 @@
 """
 One rotation or a batch: input coercion, the two arithmetic backends and the batch driver.
 
-Every public function of :mod:`attitude_sim.rotations` accepts one rotation (``q`` of shape
+Every public function of :mod:`attitude_sim.core.rotations` accepts one rotation (``q`` of shape
 ``(4,)``, ``C`` of shape ``(3, 3)``, angles ``(3,)``) or a batch (``(N, 4)``, ``(N, 3, 3)``,
 ``(N, 3)``). The formulas are written once, as *kernels*: functions ``kernel(xp, *components)``
 of scalar components that use only arithmetic (real or complex, ``+ - * / abs``) and the

@@ -4,9 +4,9 @@
 A reference attitude controller: quaternion-feedback PD with gyroscopic compensation.
 
 No ROS here: ``slew_controller`` feeds it the plant's states and publishes what it returns, and
-the tests close the loop around :class:`attitude_sim.simulator.AttitudeSimulator` directly.
+the tests close the loop around :class:`attitude_sim.core.simulator.AttitudeSimulator` directly.
 
-Conventions (``INTERFACE.md``): quaternions ``(x, y, z, w)``, Hamilton product, ``q`` = body
+Conventions (``docs/interface.md``): quaternions ``(x, y, z, w)``, Hamilton product, ``q`` = body
 orientation in the inertial frame (``v_I = R(q) v_B``); body rates ``omega`` and torques in body
 axes; SI units (rad, rad/s, N m, kg m^2).
 
@@ -42,8 +42,9 @@ loop converges. A command delay ``tau`` (a controller running behind the plant) 
 
 import math
 
-from attitude_sim.dynamics import Inertia
-from attitude_sim.rotations import quaternion_conjugate, quaternion_multiply, quaternion_normalize
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.rotations import (quaternion_conjugate, quaternion_multiply,
+                                         quaternion_normalize)
 import numpy as np
 
 
@@ -53,7 +54,7 @@ def pd_gains(inertia, natural_frequency, damping_ratio):
 
     Parameters
     ----------
-    inertia : attitude_sim.dynamics.Inertia or sequence of float
+    inertia : attitude_sim.core.dynamics.Inertia or sequence of float
         Body inertia (3 principal moments or 9 row-major values), kg m^2.
     natural_frequency : float
         ``wn`` > 0, rad/s.
@@ -101,7 +102,7 @@ class SlewController:
 
     Parameters
     ----------
-    inertia : attitude_sim.dynamics.Inertia or sequence of float
+    inertia : attitude_sim.core.dynamics.Inertia or sequence of float
         Body inertia in body axes, kg m^2 (the plant's ``inertia`` parameter).
     target_quaternion : sequence of 4 float
         Target attitude ``(x, y, z, w)``; normalised.

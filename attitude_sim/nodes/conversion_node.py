@@ -3,7 +3,7 @@
 """
 conversion_node: attitude streams converted between representations, stamp and frame kept.
 
-Conventions (those of ``INTERFACE.md``): quaternions ``(x, y, z, w)``, Hamilton, the body's
+Conventions (those of ``docs/interface.md``): quaternions ``(x, y, z, w)``, Hamilton, the body's
 orientation in the frame named by ``header.frame_id`` (``v_I = R(q) v_B``); angles in rad
 unless ``degrees`` says otherwise. Euler vectors on the topics hold the angles in *reverse*
 order of application: ``x`` = third rotation, ``y`` = second, ``z`` = first, so for 3-2-1
@@ -55,11 +55,11 @@ import functools
 import math
 import sys
 
-from attitude_sim.node_main import run_node, spin_until_shutdown
-from attitude_sim.ros_messages import all_finite, set_quaternion, set_vector3
-from attitude_sim.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
-                                    euler_to_quaternion, quaternion_canonical,
-                                    quaternion_to_euler, quaternion_to_rotation_vector)
+from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
+                                         euler_to_quaternion, quaternion_canonical,
+                                         quaternion_to_euler, quaternion_to_rotation_vector)
+from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
+from attitude_sim.nodes.node_main import run_node, spin_until_shutdown
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException

@@ -39,10 +39,10 @@ whole rotation, and ``return_singular=True`` reports the flag. Never NaN.
 import math
 from typing import NamedTuple
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
-from attitude_sim.rotations.dcm import checked_matrices, dcm_kernel, shepperd_kernel
-from attitude_sim.rotations.quaternion import checked_quaternions
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations.dcm import checked_matrices, dcm_kernel, shepperd_kernel
+from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
 
 #: The 12 sequences: six Tait-Bryan, then six proper Euler.

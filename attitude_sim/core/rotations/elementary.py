@@ -18,7 +18,7 @@ DCM is ``C = Q_1(phi) Q_2(theta) Q_3(psi)``; any sequence ``'abc'`` is
 
 import operator
 
-from attitude_sim.rotations import _dispatch
+from attitude_sim.core.rotations import _dispatch
 
 
 def _axis_index(axis):

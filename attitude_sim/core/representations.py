@@ -3,7 +3,7 @@
 """
 Every representation of one rotation, for people and scripts (``attitude_convert``).
 
-Conventions (those of ``INTERFACE.md``)
+Conventions (those of ``docs/interface.md``)
 ---------------------------------------
 - Quaternion ``q = (x, y, z, w)``, ROS order, Hamilton product, unit norm: the body frame's
   orientation in the inertial frame, ``v_I = R(q) v_B``.
@@ -26,12 +26,13 @@ Pure numpy, no ROS.
 
 import math
 
-from attitude_sim.rotations import (axis_angle_to_quaternion, dcm_to_quaternion, EULER_SEQUENCES,
-                                    euler_to_quaternion, quaternion_canonical,
-                                    quaternion_to_axis_angle, quaternion_to_dcm,
-                                    quaternion_to_euler, quaternion_to_euler_parameters,
-                                    quaternion_to_rotation_matrix, quaternion_to_rotation_vector,
-                                    validate_dcm)
+from attitude_sim.core.rotations import (axis_angle_to_quaternion, dcm_to_quaternion,
+                                         EULER_SEQUENCES, euler_to_quaternion,
+                                         quaternion_canonical, quaternion_to_axis_angle,
+                                         quaternion_to_dcm, quaternion_to_euler,
+                                         quaternion_to_euler_parameters,
+                                         quaternion_to_rotation_matrix,
+                                         quaternion_to_rotation_vector, validate_dcm)
 import numpy as np
 
 #: A given quaternion or axis whose norm differs from 1 by more than this is reported as

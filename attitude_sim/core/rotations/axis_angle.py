@@ -26,10 +26,10 @@ of the trace, so the axis and angle keep full accuracy within 1e-9 rad of either
 
 import math
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
-from attitude_sim.rotations.dcm import checked_matrices, shepperd_kernel
-from attitude_sim.rotations.quaternion import checked_quaternions
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations.dcm import checked_matrices, shepperd_kernel
+from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
 
 #: rad. Rotations smaller than this are classified ``'zero'`` (axis (1, 0, 0), angle 0): the

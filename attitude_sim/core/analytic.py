@@ -3,7 +3,7 @@
 """
 Closed-form torque-free rigid-body motion: the truth the integrators are tested against.
 
-Conventions are those of :mod:`attitude_sim.dynamics`: quaternions ``(x, y, z, w)``, Hamilton,
+Conventions are those of :mod:`attitude_sim.core.dynamics`: quaternions ``(x, y, z, w)``, Hamilton,
 body orientation in inertial axes (``v_I = R(q) v_B``); body rates ``w`` in body axes, rad/s;
 inertia in body axes, kg m^2. Times in s, relative to the initial state (``t = 0``); any real
 ``t`` (also negative, unordered) is accepted.
@@ -51,9 +51,9 @@ formed from non-negative terms (``D3 = I1 (I3 - I1) w1^2 + I2 (I3 - I2) w2^2``),
 
 import math
 
-from attitude_sim.dynamics import Inertia
-from attitude_sim.rotations import (quaternion_conjugate, quaternion_multiply,
-                                    quaternion_rotate_vector, rotation_vector_to_quaternion)
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.rotations import (quaternion_conjugate, quaternion_multiply,
+                                         quaternion_rotate_vector, rotation_vector_to_quaternion)
 import numpy as np
 from scipy.special import ellipj, ellipk, ellipkinc
 

@@ -3,7 +3,7 @@
 """
 attitude_convert: one rotation in, every representation out, no ROS graph needed.
 
-Conventions are those of ``INTERFACE.md`` (see :mod:`attitude_sim.representations`):
+Conventions are those of ``docs/interface.md`` (see :mod:`attitude_sim.core.representations`):
 quaternion ``(x, y, z, w)``, ``v_I = R(q) v_B``, the lecture's DCM ``C = R^T``, Euler angles
 in the order their sequence's digits name them (``euler 321 YAW PITCH ROLL``, the reverse of
 the x, y, z order on the topics).
@@ -19,10 +19,10 @@ import os
 import re
 import sys
 
-from attitude_sim.representations import (all_representations, ANGLE_NAMES, check_sequence,
-                                          DCM_TOLERANCE, InputError,
-                                          quaternion_from_axis_angle, quaternion_from_dcm,
-                                          quaternion_from_euler, quaternion_from_quaternion)
+from attitude_sim.core.representations import (all_representations, ANGLE_NAMES, check_sequence,
+                                               DCM_TOLERANCE, InputError,
+                                               quaternion_from_axis_angle, quaternion_from_dcm,
+                                               quaternion_from_euler, quaternion_from_quaternion)
 
 PROG = 'attitude_convert'
 EXIT_BAD_INPUT = 2

@@ -17,9 +17,9 @@ For 3-2-1 this is eq. (30): ``omega_1 = phi' - sin(theta) psi'``,
 
 """
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations.elementary import apply_elementary
-from attitude_sim.rotations.euler import sequence_row
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations.elementary import apply_elementary
+from attitude_sim.core.rotations.euler import sequence_row
 import numpy as np
 
 #: Smallest ``|det B|`` = ``|cos t2|`` (Tait-Bryan) or ``|sin t2|`` (proper) for which

@@ -3,7 +3,7 @@
 """
 Fixed-step integrators for the attitude state, each defined by its coefficient table.
 
-State and conventions are those of :mod:`attitude_sim.dynamics`: a tuple of 7 Python floats
+State and conventions are those of :mod:`attitude_sim.core.dynamics`: a tuple of 7 Python floats
 ``(qx, qy, qz, qw, wx, wy, wz)``; quaternion ROS order, Hamilton, body in inertial
 (``v_I = R(q) v_B``); body rates in body axes, rad/s; ``dq/dt = 1/2 q ⊗ (w, 0)`` and
 ``I dw/dt = M - w × (I w)`` with the full symmetric tensor (principal-axis form when it is
@@ -33,7 +33,7 @@ name       order  evaluations     µs/step   what it is
 =========  =====  ==============  ========  ============================================
 
 Accuracy, torque-free I = diag(4, 7, 9) kg m^2 tumbling at w0 = (0.3, 0.1, 0.2) rad/s over
-600 s, against the Jacobi-elliptic truth (:mod:`attitude_sim.analytic`):
+600 s, against the Jacobi-elliptic truth (:mod:`attitude_sim.core.analytic`):
 
 - ``rk4`` at the default 1 ms: rates 1e-12 rad/s, attitude 5e-12 rad, T and |H_I| drift
   < 1e-13 (rounding-limited: at 10 ms, 2.6e-11 rad; truncation scales as (|w| dt)^4, so 1 ms
@@ -71,7 +71,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 import math
 
-from attitude_sim.dynamics import Inertia
+from attitude_sim.core.dynamics import Inertia
 
 #: Name of the method the simulator uses unless told otherwise.
 DEFAULT_INTEGRATOR = 'rk4'
@@ -690,7 +690,7 @@ def make_stepper(name, inertia):
     name : str
         A key of :data:`INTEGRATORS`.
     inertia : Inertia or sequence of float
-        An :class:`~attitude_sim.dynamics.Inertia` or values for ``Inertia.from_values``.
+        An :class:`~attitude_sim.core.dynamics.Inertia` or values for ``Inertia.from_values``.
 
     Returns
     -------
@@ -700,7 +700,7 @@ def make_stepper(name, inertia):
     ------
     ValueError
         For an unknown name (the message lists the valid ones) or invalid inertia
-        (:class:`~attitude_sim.dynamics.InertiaError`).
+        (:class:`~attitude_sim.core.dynamics.InertiaError`).
 
     """
     if name not in INTEGRATORS:

@@ -1,10 +1,10 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_node: the ROS 2 shell around :class:`attitude_sim.simulator.AttitudeSimulator`.
+attitude_node: the ROS 2 shell around :class:`attitude_sim.core.simulator.AttitudeSimulator`.
 
 Torque in (``torque``), attitude out (``attitude/*``, ``/diagnostics``, ``/clock``); the ROS API
-is the contract in ``../shared/INTERFACE.md`` and the README. All the physics and all the
+is the contract in ``docs/interface.md`` and the README. All the physics and all the
 time-keeping live in the simulator and the pacer; this module translates.
 """
 
@@ -12,13 +12,13 @@ import functools
 import sys
 import time
 
-from attitude_sim.node_main import run_node
-from attitude_sim.pacing import Pacer
-from attitude_sim.parameters import (build_config, ParameterError, PARAMETERS,
-                                     seconds_to_nanoseconds, validate_value)
-from attitude_sim.ros_messages import (all_finite, set_quaternion, set_vector3,
-                                       stamp_from_nanoseconds, vector3_values)
-from attitude_sim.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
+from attitude_sim.core.pacing import Pacer
+from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
+from attitude_sim.nodes.messages import (all_finite, set_quaternion, set_vector3,
+                                         stamp_from_nanoseconds, vector3_values)
+from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.parameters import (build_config, ParameterError, PARAMETERS,
+                                           seconds_to_nanoseconds, validate_value)
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult

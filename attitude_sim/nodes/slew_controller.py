@@ -3,7 +3,7 @@
 """
 slew_controller: a reference attitude controller node closing the loop around attitude_node.
 
-A thin ROS shell around :class:`attitude_sim.control.SlewController` (the control law, its
+A thin ROS shell around :class:`attitude_sim.core.control.SlewController` (the control law, its
 gains and their meaning are documented there). Start it next to the plant::
 
     ros2 run attitude_sim slew_controller --ros-args \
@@ -30,12 +30,12 @@ target_euler_321 "[0.0, 0.0, 1.0]"`` starts a new slew.
 import math
 import sys
 
-from attitude_sim.control import SlewController
-from attitude_sim.node_main import run_node
-from attitude_sim.parameters import (attitude_from_parameters, is_dumped_null, ParameterError,
-                                     SPECS, validate_value)
-from attitude_sim.ros_messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
-                                       vector3_values)
+from attitude_sim.core.control import SlewController
+from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
+                                         vector3_values)
+from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.parameters import (attitude_from_parameters, is_dumped_null,
+                                           ParameterError, SPECS, validate_value)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
@@ -72,7 +72,7 @@ def validate_controller_value(name, value):
     """
     Check one of the controller's parameters; return it in canonical form.
 
-    Raises :class:`attitude_sim.parameters.ParameterError`. Unknown names pass unchanged.
+    Raises :class:`attitude_sim.nodes.parameters.ParameterError`. Unknown names pass unchanged.
     """
     if name not in PARAMETERS or name == 'inertia':
         return validate_value(name, value)  # the plant's own check for the shared name

@@ -17,8 +17,8 @@ non-finite input with a ValueError.
 
 import math
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
 import numpy as np
 
 _Q = (4,)

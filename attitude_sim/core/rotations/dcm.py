@@ -13,9 +13,9 @@ that reads a matrix checks this (:func:`validate_dcm` can project onto the rotat
 import math
 import struct
 
-from attitude_sim.rotations import _dispatch
-from attitude_sim.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
-from attitude_sim.rotations.quaternion import canonical_kernel, checked_quaternions
+from attitude_sim.core.rotations import _dispatch
+from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations.quaternion import canonical_kernel, checked_quaternions
 import numpy as np
 
 #: Default ``tolerance`` of :func:`validate_dcm` and of every function that reads a DCM:

@@ -5,7 +5,7 @@ attitude_demo: the main job end to end: a closed-loop slew, recorded and plotted
 
 What it does, in order:
 
-1. records every topic of the graph (:data:`attitude_sim.recorder.DEFAULT_TOPICS`) into
+1. records every topic of the graph (:data:`attitude_sim.tools.recorder.DEFAULT_TOPICS`) into
    ``<output-dir>/demo_<date-time>/bag`` (rosbag2, mcap), logged in simulation time;
 2. starts the installed executables as subprocesses (their logs go next to the bag):
    ``attitude_node`` with the installed ``config/attitude_sim.yaml`` (the 6U CubeSat: tip-off
@@ -49,9 +49,9 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
-from attitude_sim.plot import plot_bag, PlotError
-from attitude_sim.recorder import BagRecorder
-from attitude_sim.ros_messages import nanoseconds_from_stamp, vector3_values
+from attitude_sim.nodes.messages import nanoseconds_from_stamp, vector3_values
+from attitude_sim.tools.plot import plot_bag, PlotError
+from attitude_sim.tools.recorder import BagRecorder
 from geometry_msgs.msg import Vector3Stamped
 import rclpy
 from rclpy.executors import ExternalShutdownException

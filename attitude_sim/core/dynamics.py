@@ -3,7 +3,7 @@
 """
 Rigid-body attitude dynamics: the inertia tensor, the state derivative and its invariants.
 
-Conventions (those of ``INTERFACE.md``)
+Conventions (those of ``docs/interface.md``)
 ---------------------------------------
 - State vector ``x = (qx, qy, qz, qw, wx, wy, wz)``, shape ``(7,)`` (or ``(..., 7)`` for a batch):
   ``q`` is the body frame's orientation in the inertial frame, ROS order ``(x, y, z, w)``,
@@ -17,11 +17,11 @@ Conventions (those of ``INTERFACE.md``)
 - Inertia in kg m^2, about the centre of mass, in body axes.
 
 The numpy functions here are the reference model (batch friendly); the integrators' hot path in
-:mod:`attitude_sim.integrators` evaluates the same equations on plain floats.
+:mod:`attitude_sim.core.integrators` evaluates the same equations on plain floats.
 
 """
 
-from attitude_sim.rotations import quaternion_rotate_vector
+from attitude_sim.core.rotations import quaternion_rotate_vector
 import numpy as np
 
 #: Largest accepted ``max|I - I^T|``, relative to ``max|I|``. Tensors typed from a CAD report

@@ -3,7 +3,7 @@
 """
 Attitude representations and conversions: pure numpy, no ROS.
 
-Conventions (one set, everywhere; those of ``INTERFACE.md``)
+Conventions (one set, everywhere; those of ``docs/interface.md``)
 ------------------------------------------------------------
 - Quaternion ``q = (x, y, z, w)``: ROS order (scalar last), Hamilton product, unit norm.
   ``q`` is the body frame's orientation in the inertial frame (REP 103): ``v_I = R(q) v_B``.
@@ -46,37 +46,37 @@ Tolerances (all documented where defined)
 Every function takes one rotation (``q`` ``(4,)``, ``C`` ``(3, 3)``, angles ``(3,)``) or a
 batch (``(N, 4)``, ``(N, 3, 3)``, ``(N, 3)``) and returns the matching shape. One rotation takes a
 plain-float path (``math`` module, no numpy temporaries), a batch vectorised numpy; both run the
-same formulas (see :mod:`attitude_sim.rotations._dispatch`), and the conversions nodes call per
-sample also have an inlined plain-float fast path checked against them. Single-rotation fast
-paths take float64 arrays (quaternion to Euler angles also tuples or lists of Python floats);
-other lists and dtypes are accepted through the general path.
+same formulas (see :mod:`attitude_sim.core.rotations._dispatch`), and the conversions nodes
+call per sample also have an inlined plain-float fast path checked against them.
+Single-rotation fast paths take float64 arrays (quaternion to Euler angles also tuples or
+lists of Python floats); other lists and dtypes are accepted through the general path.
 
 """
 
-from attitude_sim.rotations.axis_angle import (axis_angle_to_dcm, axis_angle_to_quaternion,
-                                               composite_axis_angle, dcm_to_axis_angle,
-                                               PHI_PI_TOLERANCE, PHI_ZERO_TOLERANCE,
-                                               quaternion_to_axis_angle)
-from attitude_sim.rotations.dcm import (dcm_to_quaternion, NotARotationError,
-                                        ORTHONORMALITY_TOLERANCE, quaternion_to_dcm,
-                                        quaternion_to_rotation_matrix,
-                                        rotation_matrix_to_quaternion, validate_dcm)
-from attitude_sim.rotations.elementary import elementary_dcm
-from attitude_sim.rotations.euler import (dcm_to_euler, EULER_SEQUENCES, euler_to_dcm,
-                                          euler_to_quaternion, GIMBAL_LOCK_TOLERANCE,
-                                          orbit_elements_to_dcm, quaternion_to_euler)
-from attitude_sim.rotations.euler_rates import (body_rates_to_euler_rates,
-                                                EULER_RATE_SINGULARITY_TOLERANCE,
-                                                euler_rates_to_body_rates,
-                                                EulerRateSingularityError)
-from attitude_sim.rotations.quaternion import (euler_parameters_to_quaternion,
-                                               quaternion_angle_between, quaternion_canonical,
-                                               quaternion_conjugate, quaternion_multiply,
-                                               quaternion_normalize, quaternion_relative,
-                                               quaternion_rotate_vector,
-                                               quaternion_to_euler_parameters)
-from attitude_sim.rotations.rotation_vector import (quaternion_to_rotation_vector,
-                                                    rotation_vector_to_quaternion)
+from attitude_sim.core.rotations.axis_angle import (axis_angle_to_dcm, axis_angle_to_quaternion,
+                                                    composite_axis_angle, dcm_to_axis_angle,
+                                                    PHI_PI_TOLERANCE, PHI_ZERO_TOLERANCE,
+                                                    quaternion_to_axis_angle)
+from attitude_sim.core.rotations.dcm import (dcm_to_quaternion, NotARotationError,
+                                             ORTHONORMALITY_TOLERANCE, quaternion_to_dcm,
+                                             quaternion_to_rotation_matrix,
+                                             rotation_matrix_to_quaternion, validate_dcm)
+from attitude_sim.core.rotations.elementary import elementary_dcm
+from attitude_sim.core.rotations.euler import (dcm_to_euler, EULER_SEQUENCES, euler_to_dcm,
+                                               euler_to_quaternion, GIMBAL_LOCK_TOLERANCE,
+                                               orbit_elements_to_dcm, quaternion_to_euler)
+from attitude_sim.core.rotations.euler_rates import (body_rates_to_euler_rates,
+                                                     EULER_RATE_SINGULARITY_TOLERANCE,
+                                                     euler_rates_to_body_rates,
+                                                     EulerRateSingularityError)
+from attitude_sim.core.rotations.quaternion import (euler_parameters_to_quaternion,
+                                                    quaternion_angle_between, quaternion_canonical,
+                                                    quaternion_conjugate, quaternion_multiply,
+                                                    quaternion_normalize, quaternion_relative,
+                                                    quaternion_rotate_vector,
+                                                    quaternion_to_euler_parameters)
+from attitude_sim.core.rotations.rotation_vector import (quaternion_to_rotation_vector,
+                                                         rotation_vector_to_quaternion)
 
 __all__ = [
     # quaternion
