@@ -16,13 +16,14 @@ Python process, ``--echo``) that republishes each ``QuaternionStamped`` unchange
 * 2 kHz for ``--seconds``: the echoes, ``quaternion_in -> euler_out`` (+ ``axis_angle_out``)
   and ``imu_in -> euler_rates_out`` (+ ``euler_out``): messages in / out, p50 / p99 / max
   latency, CPU of the node process (its DDS threads included);
-* a rate sweep, 2 to 8 kHz, of the echo with the node's ``spin()`` and of ``quaternion_in``:
+* a rate sweep, 2 to 8 kHz, of the echo with the node's executor and of ``quaternion_in``:
   lossless while messages in = out.
 
 The node spins with rclpy's C++ EventsExecutor
-(:func:`attitude_sim.nodes.conversion_node.spin`) and reads its inputs with a depth-1000
+(:func:`attitude_sim.nodes.conversion_node.make_executor`) and reads its inputs with a depth-1000
 queue; the echo rows separate those two effects: the stock
-``rclpy.spin`` with the contract's depth 10, with depth 1000, and the node's ``spin()``.
+``SingleThreadedExecutor`` with the contract's depth 10, with depth 1000, and the node's
+executor.
 
 Run: ``source env.sh && python -m bench.bench_conversion_node [--seconds 5]``.
 """
@@ -35,12 +36,13 @@ import sys
 import threading
 import time
 
-from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, QOS, spin
+from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, make_executor, QOS
+from attitude_sim.nodes.node_main import run_node
 from bench.common import microseconds_per_call, print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 try:
     from rclpy.experimental import EventsExecutor
 except ImportError:  # older rclpy
@@ -60,22 +62,15 @@ SETTLE_S = 1.0  # after the last message: everything still in flight arrives
 
 def echo_main(executor, depth):
     """Run the baseline node: republish every QuaternionStamped on ~/in unchanged on ~/out."""
-    rclpy.init()
-    node = rclpy.create_node('echo')
-    publisher = node.create_publisher(QuaternionStamped, '~/out', QOS)
-    node.create_subscription(QuaternionStamped, '~/in', publisher.publish, QoSProfile(
-        depth=depth, reliability=ReliabilityPolicy.RELIABLE))
-    try:
-        if executor == 'node':
-            spin(node)  # exactly as conversion_node's main() spins
-        else:
-            rclpy.spin(node)  # the stock SingleThreadedExecutor
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    def make_echo():
+        node = rclpy.create_node('echo')
+        publisher = node.create_publisher(QuaternionStamped, '~/out', QOS)
+        node.create_subscription(QuaternionStamped, '~/in', publisher.publish, QoSProfile(
+            depth=depth, reliability=ReliabilityPolicy.RELIABLE))
+        return node
+
+    # 'node': spun exactly as conversion_node's main() spins; else rclpy's Python executor.
+    return run_node('echo', make_echo, make_executor if executor == 'node' else None)
 
 
 def cpu_seconds(pid):
@@ -218,12 +213,12 @@ def pipelines():
     prefix = '/attitude_converter/'
     depth = str(INPUT_QOS.depth)
     return {
-        'echo, rclpy.spin, in depth 10': (echo + ['stock', '10'], quaternion_message,
-                                          echo_topics),
-        f'echo, rclpy.spin, in depth {depth}': (echo + ['stock', depth], quaternion_message,
-                                                echo_topics),
-        'echo, conversion_node spin()': (echo + ['node', depth], quaternion_message,
-                                         echo_topics),
+        'echo, SingleThreadedExecutor, in depth 10': (
+            echo + ['stock', '10'], quaternion_message, echo_topics),
+        f'echo, SingleThreadedExecutor, in depth {depth}': (
+            echo + ['stock', depth], quaternion_message, echo_topics),
+        'echo, conversion_node executor': (
+            echo + ['node', depth], quaternion_message, echo_topics),
         'quaternion_in -> euler_out': ([NODE], quaternion_message, (
             prefix + 'quaternion_in', QuaternionStamped, prefix + 'euler_out', Vector3Stamped)),
         'imu_in -> euler_rates_out': ([NODE], imu_message, (
@@ -281,7 +276,7 @@ def main(argv=None):
         print_table(headers, rows, title=f'in-to-out at {RATE_HZ:.0f} Hz, '
                     f'{options.seconds:g} s per row, node in its own process')
         rows = []
-        for name in ('echo, conversion_node spin()', 'quaternion_in -> euler_out'):
+        for name in ('echo, conversion_node executor', 'quaternion_in -> euler_out'):
             results = measure(context, *pipelines()[name], SWEEP_HZ, min(options.seconds, 2.0))
             rows += [row(f'{name} @ {r["rate"]:.0f} Hz', r) for r in results]
         print_table(headers, rows, title='rate sweep (lossless while lost = 0)')

@@ -96,6 +96,14 @@ def start_executable(name, *ros_args, env=None):
 
 #: What the interpreter prints before an uncaught exception's stack.
 TRACEBACK = 'Traceback (most recent call last)'
+# What a clean stop never prints: a stack (interpreter or logged), a FATAL or ERROR log line.
+_UNCLEAN = (TRACEBACK, '  File "', '[FATAL]', '[ERROR]', 'SystemError', 'Segmentation')
+
+
+def assert_clean_exit(returncode, err, what=''):
+    """Assert exit status 0 and nothing on stderr but the node's own INFO/WARN log lines."""
+    found = [marker for marker in _UNCLEAN if marker in err]
+    assert returncode == 0 and not found, (what, returncode, found, err[-2000:])
 
 
 def stop(process, sig=signal.SIGINT, timeout_s=10):

@@ -197,6 +197,16 @@ def test_bad_torque_input_is_dropped_without_touching_the_state():
         assert tuple(vector(message)) == expected.body_rates
 
 
+def test_a_dumped_null_leaves_the_initial_attitude_unset():
+    # `ros2 param dump` writes the unset initial attitudes as null; rcl reads 'null' back.
+    with ros_context() as (context, _):
+        node = plant(context, initial_quaternion='null', initial_euler_321='~')
+        for name in ('initial_quaternion', 'initial_euler_321'):
+            assert node.get_parameter(name).type_ == Parameter.Type.NOT_SET
+            assert node.describe_parameter(name).read_only
+        assert node.get_parameter('inertia').value == MOMENTS
+
+
 def test_run_time_parameters_change_and_bad_values_are_refused():
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, real_time_factor=5.0)
@@ -208,10 +218,16 @@ def test_run_time_parameters_change_and_bad_values_are_refused():
                                        Parameter('integration_step', value=0.01),
                                        Parameter('real_time_factor', value=0.0)])
         assert [r.successful for r in refused] == [False] * 4
-        assert 'publish_rate' in refused[0].reason  # rclpy's own range check
-        assert "parameter 'publish_rate'" in refused[1].reason  # ours: the range is open at 0
+        # The node's own reason, quoting the range `ros2 param describe` shows.
+        described = node.describe_parameter('publish_rate').additional_constraints
+        assert described == '[0.001, 10000]'
+        assert refused[0].reason == f"parameter 'publish_rate': -5 is outside {described}"
+        assert refused[1].reason == f"parameter 'publish_rate': 0 is outside {described}"
         assert 'read-only' in refused[2].reason
         assert 'publish_clock' in refused[3].reason
+        for bad in (math.nan, math.inf):
+            (result,) = node.set_parameters([Parameter('publish_rate', value=bad)])
+            assert result.reason == f"parameter 'publish_rate': must be finite, got {bad}"
         executor.add_node(probe)
         spin_until(executor, lambda: got.count('attitude/quaternion') > 20, 20, 'samples')
     stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]

@@ -12,12 +12,15 @@ import time
 
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
-from ros_harness import (Collector, ROOT, ros_context, spin_until, stamp_ns, start_executable,
-                         stop, TRACEBACK)
+from ros_harness import (assert_clean_exit, Collector, ROOT, ros_context, spin_until, stamp_ns,
+                         start_executable, stop)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool
 
@@ -48,14 +51,37 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
     (['-p', 'real_time_factor:=0.0'], "'real_time_factor'"),
     (['-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 0.0]'], "'initial_quaternion'"),
     (['-p', 'publish_rate:=-1.0'], 'publish_rate'),
+    (['-p', 'publish_rate:=.nan'], "'publish_rate': must be finite, got nan"),
+    (['-p', 'integration_step:=.inf'], "'integration_step': must be finite, got inf"),
+    (['-p', 'real_time_factor:=1e-200'], '1e-200 is outside 0, or [0.001, 10000]'),
+    (['-p', 'publish_rate:=1e-200'], '1e-200 is outside [0.001, 10000]'),
+    (['-p', 'inertia:=[1.0, 1.0, 5.0]'], "attitude_node: parameter 'inertia': inertia is not "),
 ])
 def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
     process = start_executable('attitude_node', *arguments)
     _, err = process.communicate(timeout=20)
     assert process.returncode == 2, err
-    lines = [line for line in err.splitlines() if line.startswith('attitude_node:')]
-    assert len(lines) == 1 and fragment in lines[0], err
-    assert 'Traceback' not in err
+    # The node's own line only: not rclpy's "Invalid parameter value (...) for parameter".
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('attitude_node: parameter ') and \
+        fragment in lines[0], err
+
+
+@pytest.mark.parametrize('executable', ['attitude_node', 'conversion_node', 'slew_controller'])
+@pytest.mark.parametrize('arguments, fragment', [
+    (['--params-file', '/nonexistent/params.yaml'], "Couldn't parse params file"),
+    (['--params-file'], 'No file path provided'),
+    (['-p', 'inertia'], "Couldn't parse parameter override rule: '-p inertia'"),
+    (['-p', 'publish_rate:=[1.0'], "Couldn't parse"),
+    (['-r', 'foo'], "Couldn't parse remap rule"),
+])
+def test_malformed_ros_args_exit_2_with_one_line(executable, arguments, fragment):
+    process = start_executable(executable, *arguments)
+    _, err = process.communicate(timeout=20)
+    assert process.returncode == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f'{executable}: bad --ros-args: ') and \
+        fragment in lines[0] and ', at /' not in lines[0], err
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
@@ -63,8 +89,7 @@ def test_params_file_loads_and_signals_shut_down_cleanly(sig):
     _, returncode, err = run_until(['--params-file', str(PARAMS_FILE), '-p',
                                     'real_time_factor:=4.0'], 'attitude/quaternion',
                                    QuaternionStamped, 5, sig)
-    assert returncode == 0, err
-    assert 'Traceback' not in err
+    assert_clean_exit(returncode, err)
     assert 'inertia' not in err  # the file's values were accepted
 
 
@@ -99,7 +124,7 @@ def test_a_ros2_param_dump_file_loads_again(tmp_path):
 """)
     rates, returncode, err = run_until(['--params-file', str(dump)], 'attitude/body_rates',
                                        Vector3Stamped, 3)
-    assert returncode == 0 and 'Traceback' not in err, err
+    assert_clean_exit(returncode, err)
     assert rates[0].vector.y == 0.02
 
 
@@ -113,7 +138,32 @@ def test_signals_while_publishing_flat_out_shut_down_cleanly(sig):
         _, returncode, err = run_until(['-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                                         '-p', 'publish_rate:=1000.0'], 'attitude/body_rates',
                                        Vector3Stamped, 20, sig)
-        assert returncode == 0 and TRACEBACK not in err, (attempt, err[-2000:])
+        assert_clean_exit(returncode, err, attempt)
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_signals_while_services_are_called_flat_out_shut_down_cleanly(sig):
+    # A signal that lands while the node takes a service request once ended the process with
+    # "SystemError: ... service_take_request ... returned a result with an exception set".
+    for attempt in range(4):
+        process = start_executable('attitude_node', '-p', 'real_time_factor:=0.0',
+                                   '-p', 'publish_clock:=true')
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            client = probe.create_client(SetBool, '/attitude_dynamics/pause')
+            spin_until(executor, client.service_is_ready, 20, 'the pause service')
+            answered = 0
+            deadline = time.monotonic() + 20
+            while process.poll() is None and time.monotonic() < deadline:
+                futures = [client.call_async(SetBool.Request(data=False)) for _ in range(20)]
+                executor.spin_once(timeout_sec=0.001)
+                answered += sum(1 for future in futures if future.done())
+                if answered >= 40 and process.returncode is None:
+                    process.send_signal(sig)
+                    break
+        returncode, _, err = stop(process, sig)
+        assert_clean_exit(returncode, err, attempt)
 
 
 def test_two_spacecraft_in_two_namespaces_do_not_clash():
@@ -199,22 +249,18 @@ def test_torque_flood_neither_crashes_nor_corrupts_the_state():
             publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
             spin_until(executor, lambda: publisher.get_subscription_count() > 0, 20, 'node')
             message = Vector3Stamped()
-            sent, start = 0, time.monotonic()
-            while time.monotonic() - start < 3.0:
-                for _ in range(100):
-                    (message.vector.x, message.vector.y, message.vector.z), \
-                        message.header.frame_id = bad[sent % len(bad)]
-                    publisher.publish(message)
-                    sent += 1
-                executor.spin_once(timeout_sec=0)
-            rate = sent / (time.monotonic() - start)
+            for sent in range(30_000):  # as fast as this process can (rates: bench/)
+                (message.vector.x, message.vector.y, message.vector.z), \
+                    message.header.frame_id = bad[sent % len(bad)]
+                publisher.publish(message)
+                if sent % 100 == 0:
+                    executor.spin_once(timeout_sec=0)
             count = got.count('attitude/body_rates')
             spin_until(executor, lambda: got.count('attitude/body_rates') > count + 25, 10,
                        'samples after the flood')
     finally:
         returncode, _, err = stop(process)
-    assert rate >= 10_000, f'flood reached only {rate:.0f} Hz'
-    assert returncode == 0 and 'Traceback' not in err
+    assert_clean_exit(returncode, err)
     assert 'dropped; last good torque kept' in err
     # Only zero torques were valid: the published trajectory is the torque-free one.
     reference = AttitudeSimulator(SimulatorConfig(
@@ -224,3 +270,93 @@ def test_torque_flood_neither_crashes_nor_corrupts_the_state():
     for message in got.messages['attitude/body_rates']:
         expected = reference.advance(stamp_ns(message))[-1]
         assert (message.vector.x, message.vector.y, message.vector.z) == expected.body_rates
+
+
+def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
+    # Two publishers (two DDS participants, as two processes would be) flood torques; then a
+    # third sends zero torque. With I = identity, dw/dt = M: once the zero command is in force
+    # the body rates stay constant, and any flood message applied after it would show. Reliable
+    # delivery retransmits the floods' backlog after they stop, out of the order of sending;
+    # the plant keeps the command sent last (DDS source timestamps).
+    process = start_executable('attitude_node', '-p', 'inertia:=[1.0, 1.0, 1.0]',
+                               '-p', 'publish_rate:=100.0', '-p', 'real_time_factor:=1.0')
+    contexts = [rclpy.Context() for _ in range(3)]
+    try:
+        for context in contexts:
+            rclpy.init(context=context)
+        nodes = [rclpy.create_node(f'commander{k}', context=c) for k, c in enumerate(contexts)]
+        publishers = [node.create_publisher(Vector3Stamped, 'torque', 10) for node in nodes]
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
+            spin_until(executor, lambda: all(p.get_subscription_count() > 0 for p in publishers)
+                       and got.count('attitude/body_rates') > 0, 20, 'matched both ways')
+            flood, final = Vector3Stamped(), Vector3Stamped()
+            flood.vector.x, flood.vector.y = 0.01, -0.02
+            for round_ in range(5):
+                for sent in range(5000):
+                    flood.vector.z = 0.001 * (sent % 7)
+                    publishers[sent % 2].publish(flood)
+                    if sent % 200 == 0:
+                        executor.spin_once(timeout_sec=0)
+                publishers[2].publish(final)
+                sent_at = got.count('attitude/body_rates')
+                spin_until(executor, lambda: got.count('attitude/body_rates') > sent_at + 150,
+                           30, 'samples after the final command')
+                rates = [vector3(m) for m in got.messages['attitude/body_rates'][sent_at:]]
+                # In force within 50 samples (0.5 s; the bench measures the latency) ...
+                settled = next((k for k in range(len(rates) - 1) if rates[k] == rates[k + 1]),
+                               None)
+                assert settled is not None and settled < 50, (round_, settled)
+                # ... and nothing sent before it ever replaces it.
+                assert set(rates[settled:]) == {rates[settled]}, round_
+    finally:
+        for context in contexts:
+            rclpy.try_shutdown(context=context)
+        returncode, _, err = stop(process)
+    assert_clean_exit(returncode, err)
+
+
+def vector3(message):
+    return (message.vector.x, message.vector.y, message.vector.z)
+
+
+def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so():
+    # 10000x with 1 kHz steps and every topic at 100 Hz is beyond any machine: services and
+    # parameter calls must still be answered, and /diagnostics report the achieved factor.
+    process = start_executable('attitude_node', '-p', 'real_time_factor:=10000.0',
+                               '-p', 'publish_rate:=100.0')
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'/diagnostics': DiagnosticArray})
+            pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+            parameters = AsyncParameterClient(probe, '/attitude_dynamics')
+            spin_until(executor, lambda: pause.service_is_ready() and
+                       parameters.services_are_ready(), 20, 'services')
+            spin_until(executor, lambda: any(achieved(m) for m in got.messages['/diagnostics']),
+                       30, 'an achieved factor in /diagnostics')
+            for data in (True, False, True, False):
+                future = pause.call_async(SetBool.Request(data=data))
+                spin_until(executor, future.done, 20, f'pause {data}')
+                assert future.result().success
+            future = parameters.set_parameters([Parameter('max_torque', value=0.5)])
+            spin_until(executor, future.done, 20, 'set_parameters')
+            assert future.result().results[0].successful
+            count = got.count('/diagnostics')
+            spin_until(executor, lambda: got.count('/diagnostics') > count, 20, 'diagnostics')
+    finally:
+        returncode, _, err = stop(process)
+    status = got.messages['/diagnostics'][-1].status[0]
+    assert 0 < achieved(got.messages['/diagnostics'][-1]) < 10000
+    assert status.level == DiagnosticStatus.WARN and 'cannot keep real_time_factor' in \
+        status.message
+    assert_clean_exit(returncode, err)
+
+
+def achieved(diagnostics):
+    values = {kv.key: kv.value for kv in diagnostics.status[0].values}
+    text = values.get('real_time_factor_achieved', 'n/a')
+    return None if text == 'n/a' else float(text)

@@ -13,15 +13,16 @@ import signal
 import time
 
 from attitude_sim.core.rotations import EULER_SEQUENCES
-from attitude_sim.nodes.conversion_node import ConversionNode, ConversionParameterError
+from attitude_sim.nodes.conversion_node import ConversionNode
+from attitude_sim.nodes.parameters import ParameterError
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import (Collector, RELIABLE, ros_context, spin_until, stamp_ns,
-                         start_executable, stop, TRACEBACK)
+from ros_harness import (assert_clean_exit, Collector, RELIABLE, ros_context, spin_until,
+                         stamp_ns, start_executable, stop)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from test_rotations_support import scipy_sequence
@@ -197,7 +198,7 @@ def test_parameters_change_at_run_time_and_bad_values_are_refused():
 ])
 def test_bad_start_up_parameters_are_one_clear_error(parameters, words):
     with ros_context() as (context, _):
-        with pytest.raises(ConversionParameterError) as raised:
+        with pytest.raises(ParameterError) as raised:
             ConversionNode(context=context, parameter_overrides=[
                 Parameter(k, value=v) for k, v in parameters.items()])
     message = str(raised.value)
@@ -346,7 +347,8 @@ def test_installed_executable_in_a_namespace_with_a_remapped_input():
     first, second = got.messages['/x/attitude_converter/euler_out']
     assert_header(first, 5)
     assert np.allclose(xyz(first), [30.0, 20.0, 10.0], atol=1e-9)
-    assert not results[0].successful and "unknown Euler sequence '3x1'" in results[0].reason
+    assert not results[0].successful and "'3x1' is not one of" in results[0].reason
+    assert '313' in results[0].reason
     assert results[1].successful and results[2].successful
     assert_header(second, 6)
     assert np.allclose(xyz(second), rotation.as_euler('ZYX')[::-1], atol=1e-12)
@@ -358,7 +360,7 @@ def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
     # The signal handler shuts the context down while the node is converting and publishing:
     # exit 0 and no traceback (it once died with "publisher's context is invalid", status 1).
     message = stamped(QuaternionStamped, 1, (0.1, 0.2, 0.3, 0.9))
-    for attempt in range(3):
+    for attempt in range(6):
         process = start_executable('conversion_node')
         with ros_context() as (context, executor):
             probe = rclpy.create_node('probe', context=context)
@@ -380,9 +382,9 @@ def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
                 if sent % 100 == 0:
                     executor.spin_once(timeout_sec=0)
         _, err = process.communicate(timeout=TIMEOUT_S)
-        # (The EventsExecutor may log the KeyboardInterrupt it met in a callback, with a
-        # stack: a log line, not an interpreter traceback.)
-        assert process.returncode == 0 and TRACEBACK not in err, (attempt, err[-2000:])
+        # No stack at all: neither the interpreter's nor one the EventsExecutor logs as FATAL
+        # for an exception it met in a callback.
+        assert_clean_exit(process.returncode, err, attempt)
 
 
 def test_installed_executable_refuses_a_bad_sequence_with_one_line_and_exit_2():

@@ -14,8 +14,8 @@ from attitude_sim.core.control import attitude_error, pd_gains, SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from attitude_sim.nodes.parameters import ParameterError
-from attitude_sim.nodes.slew_controller import (SlewControllerNode, target_from,
-                                                validate_controller_value)
+from attitude_sim.nodes.slew_controller import (CONTROLLER_PARAMETERS, SlewControllerNode,
+                                                target_from)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
@@ -128,17 +128,22 @@ def test_attitude_error_is_the_eigen_axis_rotation_vector_up_to_pi():
     assert np.array_equal(attitude_error((0, 0, 0, 1), (0, 0, 0, -1)), np.zeros(3))
 
 
+def targets(quaternion, euler_321):
+    return target_from({'target_quaternion': quaternion, 'target_euler_321': euler_321})
+
+
 def test_target_parameters_follow_the_either_or_rule():
-    from_euler = target_from(None, [0.1, -0.2, 0.3])
+    from_euler = targets(None, [0.1, -0.2, 0.3])
     assert angle_deg(from_euler, quaternion_321(0.1, -0.2, 0.3)) < 1e-9
-    assert target_from(list(from_euler), [0.1, -0.2, 0.3]) == pytest.approx(from_euler)
-    assert target_from(None, None) == (0.0, 0.0, 0.0, 1.0)
+    assert targets(list(from_euler), [0.1, -0.2, 0.3]) == pytest.approx(from_euler)
+    assert targets(None, None) == (0.0, 0.0, 0.0, 1.0)
     with pytest.raises(ParameterError, match="'target_euler_321'.*disagrees"):
-        target_from([0.0, 0.0, 0.0, 1.0], [0.1, -0.2, 0.3])
+        targets([0.0, 0.0, 0.0, 1.0], [0.1, -0.2, 0.3])
     # A `ros2 param dump` file writes the unset one as null, read back as the string 'null'.
-    assert validate_controller_value('target_quaternion', 'null') is None
+    specs = {spec.name: spec for spec in CONTROLLER_PARAMETERS}
+    assert specs['target_quaternion'].validate('null') is None
     with pytest.raises(ParameterError, match='natural_frequency'):
-        validate_controller_value('natural_frequency', 'null')
+        specs['natural_frequency'].validate('null')
 
 
 def test_node_pairs_states_by_stamp_and_answers_each_with_a_stamped_torque():

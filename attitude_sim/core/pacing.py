@@ -1,53 +1,112 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Wall-clock pacing of the simulation: which simulation time is due, and how late we are.
+Wall-clock pacing of the simulation: how far to integrate now, how late, how fast it went.
 
-Pure integer arithmetic on nanoseconds, no ROS. The simulation time due at wall time ``w`` is
-``sim_anchor + (w - wall_anchor) * real_time_factor``: it is computed from the anchor every
-time, never accumulated, so it does not drift from the wall clock however long the run, and a
-late timer wake-up is caught up by integrating more steps, not by stretching time.
+Pure integer arithmetic on nanoseconds of the steady clock, no ROS. With a real-time factor
+``f > 0`` the simulation time due at wall time ``w`` is ``sim_anchor + (w - wall_anchor) f``: it
+is computed from the anchor every time, never accumulated, so it does not drift from the wall
+clock however long the run, and a late wake-up is caught up by integrating more steps, not by
+stretching time. With ``f = 0`` nothing is due: the node integrates as fast as it can.
+
+Policies (the node asks, the pacer decides):
+
+- **Late steps**: a step integrated more than ``allowance_ns`` (the wake period plus a margin)
+  after it fell due counts as late: the symptom of a machine that cannot keep the pace.
+- **Backlog**: when more than :data:`MAX_BACKLOG_NS` of wall time's worth of simulation is due
+  but not yet integrated, the excess is given up (the pacer re-anchors at the current state):
+  a machine that cannot keep the factor then runs as fast as it can, stays responsive, and does
+  not race for minutes once the load is gone. The simulation time given up is counted
+  (:attr:`Pacer.dropped_ns`).
+- **Achieved factor**: simulated seconds per wall second over the last completed window of at
+  least :data:`FACTOR_WINDOW_NS` of wall time (:attr:`Pacer.achieved_factor`).
 """
 
 from fractions import Fraction
 
+#: Largest backlog kept, wall ns: beyond it the pacer gives the excess up.
+MAX_BACKLOG_NS = 1_000_000_000
+#: Wall time over which the achieved real-time factor is measured, ns.
+FACTOR_WINDOW_NS = 1_000_000_000
+
 
 class Pacer:
-    """Maps wall-clock nanoseconds to the simulation nanoseconds due at that instant."""
+    """
+    Maps the steady clock to the simulation time due, and keeps the pace's statistics.
 
-    def __init__(self, real_time_factor, wall_ns, sim_ns):
-        self.anchor(real_time_factor, wall_ns, sim_ns)
+    Parameters
+    ----------
+    real_time_factor : float
+        Simulated seconds per wall second (> 0), or 0 for as fast as possible.
+    allowance_ns : int
+        A step integrated later than this after it fell due is late (wall ns).
 
-    def anchor(self, real_time_factor, wall_ns, sim_ns):
-        """Start pacing at ``real_time_factor`` (> 0) from (``wall_ns``, ``sim_ns``)."""
+    """
+
+    def __init__(self, real_time_factor, allowance_ns):
+        self.steps_late = 0
+        self.dropped_ns = 0
+        self.achieved_factor = None
+        self.configure(real_time_factor, allowance_ns)
+        self.anchor(0, 0)
+
+    def configure(self, real_time_factor, allowance_ns):
+        """Pace at ``real_time_factor`` (0: unpaced) from the next :meth:`anchor` on."""
         factor = Fraction(real_time_factor)
-        if not factor > 0:
-            raise ValueError('real_time_factor must be positive for wall-clock pacing')
+        if factor < 0:
+            raise ValueError('real_time_factor must not be negative')
         self._factor = factor
-        self._wall_anchor = int(wall_ns)
-        self._sim_anchor = int(sim_ns)
+        self._allowance_ns = int(allowance_ns)
 
     @property
     def real_time_factor(self):
-        """Return the simulated seconds per wall-clock second."""
+        """Return the requested simulated seconds per wall-clock second (0: unpaced)."""
         return float(self._factor)
 
+    def anchor(self, wall_ns, sim_ns):
+        """Pace from (``wall_ns``, ``sim_ns``): start, resume, reset, a new factor."""
+        self._wall_anchor = int(wall_ns)
+        self._sim_anchor = int(sim_ns)
+        self._window = (self._wall_anchor, self._sim_anchor)
+
     def due_sim_ns(self, wall_ns):
-        """Return the simulation time (ns) that should have been reached at ``wall_ns``."""
+        """Return the simulation time (ns) due at ``wall_ns`` (paced only)."""
         return self._sim_anchor + int((wall_ns - self._wall_anchor) * self._factor)
 
     def due_wall_ns(self, sim_ns):
-        """Return the wall time (ns) at which simulation time ``sim_ns`` falls due."""
+        """Return the wall time (ns) at which simulation time ``sim_ns`` falls due (paced only)."""
         return self._wall_anchor + int((sim_ns - self._sim_anchor) / self._factor)
 
-    def late_steps(self, first_step_end_ns, last_step_end_ns, step_ns, wall_ns, allowance_ns):
+    def target_ns(self, wall_ns, sim_ns):
         """
-        Count steps ending in [first, last] whose due wall time is over ``allowance_ns`` ago.
+        Return how far to integrate at ``wall_ns`` from ``sim_ns``: ns, or None for "no limit".
 
-        A step is late when it is integrated more than ``allowance_ns`` (the timer period plus
-        a margin) after it fell due: the symptom of a machine that cannot keep the pace.
+        Gives up a backlog beyond :data:`MAX_BACKLOG_NS` (re-anchoring at ``sim_ns``).
         """
-        cutoff_sim = self.due_sim_ns(wall_ns - allowance_ns)
-        if cutoff_sim < first_step_end_ns:
-            return 0
-        return (min(cutoff_sim, last_step_end_ns) - first_step_end_ns) // step_ns + 1
+        if not self._factor:
+            return None
+        due = self.due_sim_ns(wall_ns)
+        backlog = due - sim_ns
+        limit = int(MAX_BACKLOG_NS * self._factor)
+        if backlog > limit:
+            self.dropped_ns += backlog - limit
+            self._wall_anchor, self._sim_anchor = int(wall_ns), int(sim_ns) + limit
+            due = sim_ns + limit
+        return due
+
+    def account(self, wall_ns, start_sim_ns, end_sim_ns, step_ns):
+        """
+        Record that the simulation went from ``start_sim_ns`` to ``end_sim_ns`` by ``wall_ns``.
+
+        Counts the late steps among those ending in (start, end] (paced only) and updates the
+        achieved factor.
+        """
+        if self._factor and end_sim_ns > start_sim_ns:
+            cutoff = self.due_sim_ns(wall_ns - self._allowance_ns)
+            first = start_sim_ns + 1
+            if cutoff >= first:
+                self.steps_late += (min(cutoff, end_sim_ns) - first) // step_ns + 1
+        window_wall, window_sim = self._window
+        if wall_ns - window_wall >= FACTOR_WINDOW_NS:
+            self.achieved_factor = (end_sim_ns - window_sim) / (wall_ns - window_wall)
+            self._window = (wall_ns, end_sim_ns)

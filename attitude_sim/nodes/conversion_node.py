@@ -47,8 +47,8 @@ Choices where the contract is silent
 
 The per-message path uses the rotations module's plain-float single-rotation path and one
 reused message object per output topic, and :func:`main` spins with rclpy's C++
-``EventsExecutor`` where available (see :func:`spin`): it keeps up with a 2 kHz stream (see
-``bench/bench_conversion_node.py``).
+``EventsExecutor`` where available (see :func:`make_executor`): it keeps up with a 2 kHz
+stream (see ``bench/bench_conversion_node.py``).
 """
 
 import functools
@@ -59,10 +59,9 @@ from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUEN
                                          euler_to_quaternion, quaternion_canonical,
                                          quaternion_to_euler, quaternion_to_rotation_vector)
 from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
-from attitude_sim.nodes.node_main import run_node, spin_until_shutdown
+from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -83,26 +82,21 @@ INPUT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 NORM_WARNING = 1e-3
 WARN_THROTTLE_S = 2.0
 SINGULAR_THROTTLE_S = 10.0
-# The executor sleeps at most this long when idle before it checks for shutdown again.
-SPIN_WAKE_S = 0.25
 # REP 145: element 0 of a covariance = -1 means "this field holds no data".
 NO_DATA = -1.0
 
 
-class ConversionParameterError(ValueError):
-    """A start-up parameter value that cannot be used; ``str()`` is one line naming it."""
-
-
-def parameter_problem(name, value):
-    """Return why ``value`` is not valid for parameter ``name`` (None if it is, or not ours)."""
-    if name == 'sequence':
-        if isinstance(value, bool) or not isinstance(value, (str, int)) or \
-                str(value) not in EULER_SEQUENCES:
-            return (f"parameter 'sequence': unknown Euler sequence {value!r}; choose one of "
-                    f"{', '.join(sorted(EULER_SEQUENCES))}")
-    elif name == 'degrees' and not isinstance(value, bool):
-        return f"parameter 'degrees': expected true or false, got {value!r}"
-    return None
+CONVERSION_PARAMETERS = (
+    ParameterSpec('sequence', 'string', DEFAULT_SEQUENCE,
+                  'Euler sequence of euler_out, euler_in and euler_rates_out; the topic vectors '
+                  'hold the angles in reverse order (x = third rotation, z = first).',
+                  choices=tuple(sorted(EULER_SEQUENCES)), read_only=False,
+                  integers_as_strings=True),
+    ParameterSpec('degrees', 'bool', False,
+                  'Euler angles in deg (euler_out, euler_in) and rates in deg/s '
+                  '(euler_rates_out) instead of rad and rad/s; axis_angle_out stays in rad.',
+                  read_only=False),
+)
 
 
 class _Output:
@@ -130,23 +124,11 @@ class ConversionNode(Node):
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         self._logger = self.get_logger()
-        # One validator for start-up and run time, registered before the declarations.
-        self._refusal = None
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        self._declare('sequence', DEFAULT_SEQUENCE, ParameterDescriptor(
-            description='Euler sequence of euler_out, euler_in and euler_rates_out: one of '
-            + ', '.join(sorted(EULER_SEQUENCES)) + '; the topic vectors hold the angles in '
-            'reverse order (x = third rotation, z = first).',
-            additional_constraints='one of ' + ', '.join(sorted(EULER_SEQUENCES)),
-            # -p sequence:=313 arrives as an integer; the validator accepts it too.
-            dynamic_typing=True))
-        self._declare('degrees', False, ParameterDescriptor(
-            description='Euler angles in deg (euler_out, euler_in) and rates in deg/s '
-            '(euler_rates_out) instead of rad and rad/s; axis_angle_out stays in rad.'))
         self._sequence = DEFAULT_SEQUENCE
         self._to_user = self._from_user = 1.0
-        self._apply_parameters([self.get_parameter('sequence'), self.get_parameter('degrees')])
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        parameters = DeclaredParameters(self, CONVERSION_PARAMETERS,
+                                        on_change=self._apply_parameters)
+        self._apply_parameters(parameters.values)
 
         self._euler_out = _Output(self, Vector3Stamped, '~/euler_out', 'vector', set_vector3)
         self._axis_angle_out = _Output(self, Vector3Stamped, '~/axis_angle_out', 'vector',
@@ -165,28 +147,12 @@ class ConversionNode(Node):
                           f'{"degrees" if self._to_user != 1.0 else "radians"}')
 
     # -- parameters ---------------------------------------------------------------------------
-    def _declare(self, name, default, descriptor):
-        try:
-            self.declare_parameter(name, default, descriptor)
-        except InvalidParameterValueException:
-            # rclpy's message wraps the reason in boilerplate; the validator kept it plain.
-            raise ConversionParameterError(self._refusal) from None
-
-    def _validate_parameters(self, parameters):
-        for parameter in parameters:
-            problem = parameter_problem(parameter.name, parameter.value)
-            if problem is not None:
-                self._refusal = problem
-                return SetParametersResult(successful=False, reason=problem)
-        return SetParametersResult(successful=True)
-
-    def _apply_parameters(self, parameters):
-        for parameter in parameters:
-            if parameter.name == 'sequence':
-                self._sequence = str(parameter.value)
-            elif parameter.name == 'degrees':
-                self._to_user = math.degrees(1.0) if parameter.value else 1.0
-                self._from_user = math.radians(1.0) if parameter.value else 1.0
+    def _apply_parameters(self, changes):
+        if 'sequence' in changes:
+            self._sequence = changes['sequence']
+        if 'degrees' in changes:
+            self._to_user = math.degrees(1.0) if changes['degrees'] else 1.0
+            self._from_user = math.radians(1.0) if changes['degrees'] else 1.0
 
     # -- the one path every input takes ---------------------------------------------------------
     def _on_input(self, topic, convert, message):
@@ -285,29 +251,26 @@ class ConversionNode(Node):
         return euler, (self._rates_out, self._to_topic(rates))
 
 
-def spin(node):
+def make_executor(context):
     """
-    Spin ``node`` until the context shuts down (Ctrl-C, ``rclpy.shutdown``).
+    Return rclpy's C++ ``EventsExecutor`` where this rclpy has it, else the standard one.
 
-    With rclpy's C++ ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) where
-    this rclpy has it: it dispatches a message for about a fifth of the CPU of the Python
-    ``SingleThreadedExecutor``, which alone spends most of a core at 2 kHz. Its ``spin()``
-    (and ``spin_once()`` without a timeout) busy-waits and ignores SIGINT in rclpy 7.1.5, so it
-    is driven here by ``spin_once`` with a timeout, which sleeps when idle and raises
-    ``ExternalShutdownException`` on shutdown like the standard executor.
+    The ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) dispatches a message
+    for about a fifth of the CPU of the Python ``SingleThreadedExecutor``, which alone spends
+    most of a core at 2 kHz. Its ``spin()`` (and ``spin_once()`` without a timeout)
+    busy-waits in rclpy 7.1.5; the shared spin loop calls ``spin_once`` with a timeout, which
+    sleeps when idle.
     """
     try:
         from rclpy.experimental import EventsExecutor
-        executor = EventsExecutor(context=node.context)
     except ImportError:
-        executor = SingleThreadedExecutor(context=node.context)
-    spin_until_shutdown(node, executor, wake_s=SPIN_WAKE_S)
+        return SingleThreadedExecutor(context=context)
+    return EventsExecutor(context=context)
 
 
 def main(args=None):
-    """Run conversion_node; exit 2 with one line on a bad start-up parameter."""
-    return run_node('conversion_node', ConversionNode, (ConversionParameterError,), spin=spin,
-                    args=args)
+    """Run conversion_node; exit 2 with one line on a bad start-up parameter or --ros-args."""
+    return run_node('conversion_node', ConversionNode, make_executor, args=args)
 
 
 if __name__ == '__main__':

@@ -1,42 +1,40 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_node's parameters as data: names, defaults, units, ranges and validation.
+Node parameters as data: one spec table shape for every node, one helper that declares them.
 
-No ROS import: the node turns :data:`PARAMETERS` into ``ParameterDescriptor`` declarations and
-calls :func:`validate_value` from its one on-set-parameters callback (start-up and run time
-alike), then :func:`build_config` once for the cross-parameter checks. A bad value raises
-:class:`ParameterError`, whose message names the parameter and says why.
+A node lists its parameters as :class:`ParameterSpec` rows (name, kind, default, description
+with units, range, read-only) and hands them to :class:`DeclaredParameters`, which
+
+- declares each with a ``ParameterDescriptor`` whose ``additional_constraints`` is the same range
+  text the refusals quote, so ``ros2 param describe`` shows what is accepted (no rclpy
+  ``floating_point_range``: rclpy would check it before the node's validator and refuse with its
+  own text, and it cannot express an open bound or "0, or in [a, b]");
+- validates every value with the spec, at start-up and at run time, in one on-set callback
+  registered before the declarations; a start-up refusal raises :class:`ParameterError`, whose
+  ``str()`` is the one line ``parameter 'name': reason`` that the executables print (exit 2);
+- runs a node's combination check (parameters that must agree) on the full set of values;
+- calls the node back with each accepted run-time change, already in canonical form.
+
+Numbers are accepted as int or float wherever a double is expected (YAML ``publish_rate: 100``);
+``ros2 param get`` still shows the type that was given. A parameter without a default is "not
+given" until set; a ``ros2 param dump`` writes it as ``null``, which rcl's YAML parser reads back
+as the string ``'null'``: that means "not given" too, and the parameter stays unset.
 """
 
 from dataclasses import dataclass
 import math
 
-from attitude_sim.core.dynamics import Inertia
-from attitude_sim.core.integrators import DEFAULT_INTEGRATION_STEP, DEFAULT_INTEGRATOR, INTEGRATORS
-from attitude_sim.core.rotations import (euler_to_quaternion, quaternion_angle_between,
-                                         quaternion_normalize)
-from attitude_sim.core.simulator import NANOSECONDS_PER_SECOND, SimulatorConfig
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterValueException
 
-# Two initial attitudes given together must agree to this angle, rad.
-INITIAL_ATTITUDE_AGREEMENT = 1e-9
-# A given quaternion further than this from unit norm is normalised with a warning.
-QUATERNION_NORM_TOLERANCE = 1e-6
-
-
-# `ros2 param dump` writes an unset parameter as `null`, which rcl's YAML parser reads back as
-# the string 'null': for a parameter without a default that means "not given", so that a dumped
-# file loads again.
+# What a dumped ``null`` reloads as.
 _DUMPED_NULLS = ('null', 'Null', 'NULL', '~')
-
-
-def is_dumped_null(value):
-    """Return True for what a dumped ``null`` reloads as (the string ``'null'``, ``'~'``)."""
-    return type(value) is str and value in _DUMPED_NULLS
+_KINDS = ('double', 'doubles', 'integer', 'bool', 'string', 'strings')
 
 
 class ParameterError(ValueError):
-    """A parameter value that cannot be used: ``str()`` is one line naming it."""
+    """A parameter value that cannot be used: ``str()`` is one line naming it and why."""
 
     def __init__(self, name, reason):
         super().__init__(f"parameter '{name}': {reason}")
@@ -44,185 +42,259 @@ class ParameterError(ValueError):
         self.reason = reason
 
 
+def is_dumped_null(value):
+    """Return True for what a dumped ``null`` reloads as (the string ``'null'``, ``'~'``)."""
+    return type(value) is str and value in _DUMPED_NULLS
+
+
+def _number(value):
+    return f'{value:g}'
+
+
+@dataclass(frozen=True)
+class Range:
+    """
+    Accepted values of a number: ``[low, high]``, optionally open at ``low``, optionally 0 too.
+
+    ``zero_too`` accepts 0 outside the range (a switch value such as "0 = as fast as possible").
+    """
+
+    low: float
+    high: float
+    low_open: bool = False
+    zero_too: bool = False
+
+    def text(self):
+        """Return the range as users read it, e.g. ``(0, 10000]`` or ``0, or [0.001, 10000]``."""
+        interval = f'{"(" if self.low_open else "["}{_number(self.low)}, {_number(self.high)}]'
+        return f'0, or {interval}' if self.zero_too else interval
+
+    def contains(self, value):
+        """Return True when ``value`` is accepted (NaN never is)."""
+        if self.zero_too and value == 0:
+            return True
+        above_low = value > self.low if self.low_open else value >= self.low
+        return above_low and value <= self.high
+
+
 @dataclass(frozen=True)
 class ParameterSpec:
     """
-    One parameter: ``kind`` is 'double', 'doubles', 'string' or 'bool'.
+    One parameter of a node.
 
-    ``default`` None means declared without a value (statically typed, "not given");
-    ``minimum``/``maximum`` bound scalars (``minimum_exclusive`` makes the lower bound open);
-    ``read_only`` parameters cannot change once the node runs.
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``'double'``, ``'doubles'`` (a list of numbers), ``'integer'``, ``'bool'``, ``'string'``
+        or ``'strings'``.
+    default : object
+        The value when none is given; None means "not given" (the node decides what that means).
+    description : str
+        What it is, with units (shown by ``ros2 param describe``).
+    bounds : Range, optional
+        For ``'double'`` and ``'integer'``: the accepted values.
+    lengths : tuple of int, optional
+        For ``'doubles'``: the accepted counts (empty: any).
+    choices : tuple of str, optional
+        For ``'string'``: the accepted values (empty: any string).
+    integers_as_strings : bool
+        For ``'string'``: accept an integer as its decimal text (``-p sequence:=313`` arrives
+        as the integer 313).
+    check : callable, optional
+        ``check(value) -> value`` on the canonical value: further checks (raise ValueError with
+        the reason) and the final canonical form.
+    read_only : bool
+        Fixed once the node runs.
+
     """
 
     name: str
     kind: str
     default: object
     description: str
-    minimum: float = None
-    maximum: float = None
-    minimum_exclusive: bool = False
+    bounds: Range = None
+    lengths: tuple = ()
+    choices: tuple = ()
+    check: object = None
     read_only: bool = True
+    integers_as_strings: bool = False
 
+    def __post_init__(self):
+        """Refuse a malformed spec at import."""
+        if self.kind not in _KINDS:
+            raise ValueError(f'{self.name}: unknown parameter kind {self.kind!r}')
 
-PARAMETERS = (
-    ParameterSpec('inertia', 'doubles', [0.185, 0.144, 0.061],
-                  'Inertia tensor in body axes, kg m^2: 9 values (row-major 3x3, symmetric, '
-                  'positive definite) or 3 principal moments; triangle inequality must hold.'),
-    ParameterSpec('initial_quaternion', 'doubles', None,
-                  'Initial attitude (x, y, z, w), body orientation in the inertial frame; '
-                  'normalised with a warning if not unit. Default: identity.'),
-    ParameterSpec('initial_euler_321', 'doubles', None,
-                  'Initial attitude as 3-2-1 Euler angles (roll, pitch, yaw), rad; may be '
-                  'given with initial_quaternion only if both agree.'),
-    ParameterSpec('initial_body_rates', 'doubles', [0.0, 0.0, 0.0],
-                  'Initial angular velocity in body axes, rad/s.'),
-    ParameterSpec('integration_step', 'double', DEFAULT_INTEGRATION_STEP,
-                  'Fixed integration step, s (rounded to a whole nanosecond).',
-                  minimum=1e-6, maximum=1.0),
-    ParameterSpec('integrator', 'string', DEFAULT_INTEGRATOR,
-                  'Integration method: ' + ', '.join(sorted(INTEGRATORS)) + '.'),
-    ParameterSpec('publish_rate', 'double', 100.0,
-                  'Samples published per second of simulation time, Hz.',
-                  minimum=0.0, maximum=10000.0, minimum_exclusive=True, read_only=False),
-    ParameterSpec('real_time_factor', 'double', 1.0,
-                  'Simulated seconds per wall-clock second; 0 = as fast as possible '
-                  '(requires publish_clock).', minimum=0.0, maximum=10000.0, read_only=False),
-    ParameterSpec('publish_clock', 'bool', False,
-                  'Publish /clock with the simulation time (for use_sim_time graphs).'),
-    ParameterSpec('start_paused', 'bool', False,
-                  'Start paused; ~/pause false starts integration.'),
-    ParameterSpec('torque_timeout', 'double', 0.0,
-                  'A torque command older than this (simulation time, s) counts as zero; '
-                  '0 = hold forever.', minimum=0.0, maximum=1e9, read_only=False),
-    ParameterSpec('max_torque', 'double', 0.0,
-                  'Per-component torque saturation, N m, in the frame the command is given '
-                  'in; 0 = none.', minimum=0.0, maximum=1e9, read_only=False),
-    ParameterSpec('inertial_frame_id', 'string', 'world',
-                  'frame_id of the inertial frame (torque commands in it are accepted).'),
-    ParameterSpec('body_frame_id', 'string', 'body',
-                  'frame_id of the body frame (torque commands in it or empty are body axes).'),
-)
-SPECS = {spec.name: spec for spec in PARAMETERS}
+    def constraints(self):
+        """Return the text ``ros2 param describe`` shows as the constraints."""
+        parts = []
+        if self.bounds is not None:
+            parts.append(self.bounds.text())
+        if self.lengths:
+            parts.append(' or '.join(str(n) for n in self.lengths) + ' values')
+        if self.choices:
+            parts.append('one of ' + ', '.join(self.choices))
+        if self.default is None:
+            parts.append('optional')
+        return '; '.join(parts)
 
+    def descriptor(self):
+        """Return the ``ParameterDescriptor`` to declare this parameter with."""
+        return ParameterDescriptor(
+            name=self.name, description=self.description, read_only=self.read_only,
+            additional_constraints=self.constraints(),
+            # Doubles accept YAML integers, and "not given" has no type: both need dynamic
+            # typing; the spec checks the type itself.
+            dynamic_typing=self.kind in ('double', 'doubles') or self.default is None or
+            self.integers_as_strings)
 
-def _finite_numbers(name, value, lengths):
-    if isinstance(value, (str, bytes, bool)) or not hasattr(value, '__len__'):
-        raise ParameterError(name, f'expected a list of {" or ".join(map(str, lengths))} numbers')
-    numbers = [float(v) for v in value]
-    if len(numbers) not in lengths:
-        raise ParameterError(
-            name, f'expected {" or ".join(map(str, lengths))} values, got {len(numbers)}')
-    if not all(math.isfinite(v) for v in numbers):
-        raise ParameterError(name, f'values must be finite, got {numbers}')
-    return numbers
+    def validate(self, value):
+        """
+        Return ``value`` in canonical form (floats for numbers, lists for arrays), else raise.
 
+        None (or a dumped ``null``) is accepted only for a parameter without a default.
+        """
+        if value is None or (self.default is None and is_dumped_null(value)):
+            if self.default is not None:
+                raise ParameterError(self.name, 'a value is required')
+            return None
+        try:
+            value = getattr(self, '_' + self.kind)(value)
+            return self.check(value) if self.check is not None else value
+        except ParameterError:
+            raise
+        except (TypeError, ValueError, ArithmeticError) as error:
+            raise ParameterError(self.name, str(error)) from None
 
-def validate_value(name, value):
-    """
-    Check one value against its spec and return it in canonical Python form.
+    def _in_range(self, number):
+        if self.bounds is not None and not self.bounds.contains(number):
+            raise ValueError(f'{number:g} is outside {self.bounds.text()}')
+        return number
 
-    Unknown names are returned unchanged (the validator owns only its own parameters);
-    ``None`` means "not given" and is allowed only for parameters without a default (for them,
-    a dumped ``null`` too: :func:`is_dumped_null`).
-    """
-    spec = SPECS.get(name)
-    if spec is None:
-        return value
-    if value is None or (spec.default is None and is_dumped_null(value)):
-        if spec.default is not None:
-            raise ParameterError(name, 'a value is required')
-        return None
-    if spec.kind == 'doubles':
-        lengths = {'inertia': (3, 9), 'initial_quaternion': (4,)}.get(name, (3,))
-        numbers = _finite_numbers(name, value, lengths)
-        if name == 'inertia':
-            try:
-                Inertia.from_values(numbers)
-            except ValueError as error:
-                raise ParameterError(name, str(error)) from None
-        if name == 'initial_quaternion' and not math.hypot(*numbers) > 0.0:
-            raise ParameterError(name, 'the zero quaternion is not a rotation')
-        return numbers
-    if spec.kind == 'double':
+    def _double(self, value):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(name, f'expected a number, got {value!r}')
+            raise ValueError(f'expected a number, got {value!r}')
         number = float(value)
         if not math.isfinite(number):
-            raise ParameterError(name, f'must be finite, got {number}')
-        low, high = spec.minimum, spec.maximum
-        if low is not None and (number < low or (spec.minimum_exclusive and number == low)):
-            raise ParameterError(
-                name, f'{number} is below the range {"(" if spec.minimum_exclusive else "["}'
-                f'{low}, {high}]')
-        if high is not None and number > high:
-            raise ParameterError(name, f'{number} is above the range [{low}, {high}]')
-        return number
-    if spec.kind == 'bool':
+            raise ValueError(f'must be finite, got {number}')
+        return self._in_range(number)
+
+    def _integer(self, value):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f'expected an integer, got {value!r}')
+        return self._in_range(value)
+
+    def _doubles(self, value):
+        counts = ' or '.join(str(n) for n in self.lengths) or 'some'
+        if isinstance(value, (str, bytes, bool)) or not hasattr(value, '__len__'):
+            raise ValueError(f'expected a list of {counts} numbers, got {value!r}')
+        if any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value):
+            raise ValueError(f'expected a list of {counts} numbers, got {list(value)!r}')
+        numbers = [float(v) for v in value]
+        if self.lengths and len(numbers) not in self.lengths:
+            raise ValueError(f'expected {counts} values, got {len(numbers)}')
+        if not all(math.isfinite(v) for v in numbers):
+            raise ValueError(f'values must be finite, got {numbers}')
+        return numbers
+
+    def _bool(self, value):
         if not isinstance(value, bool):
-            raise ParameterError(name, f'expected true or false, got {value!r}')
+            raise ValueError(f'expected true or false, got {value!r}')
         return value
-    if not isinstance(value, str):
-        raise ParameterError(name, f'expected a string, got {value!r}')
-    if name == 'integrator' and value not in INTEGRATORS:
-        raise ParameterError(
-            name, f'unknown integrator {value!r}; choose one of {", ".join(sorted(INTEGRATORS))}')
-    if name.endswith('_frame_id') and not value:
-        raise ParameterError(name, 'must not be empty')
-    return value
+
+    def _string(self, value):
+        if self.integers_as_strings and type(value) is int:
+            value = str(value)
+        if self.choices and (not isinstance(value, str) or value not in self.choices):
+            raise ValueError(f'{value!r} is not one of {", ".join(self.choices)}')
+        if not isinstance(value, str):
+            raise ValueError(f'expected a string, got {value!r}')
+        return value
+
+    def _strings(self, value):
+        if isinstance(value, str) or not hasattr(value, '__len__') or \
+                not all(isinstance(v, str) for v in value):
+            raise ValueError(f'expected a list of strings, got {value!r}')
+        unknown = [v for v in value if self.choices and v not in self.choices]
+        if unknown:
+            raise ValueError(f'unknown {", ".join(map(repr, unknown))}; choose from '
+                             f'{", ".join(self.choices)}')
+        return list(value)
 
 
-def attitude_from_parameters(quaternion, euler_321, names=('initial_quaternion',
-                                                           'initial_euler_321')):
+class DeclaredParameters:
     """
-    Return ``(quaternion, warnings)`` from an optional quaternion and optional 3-2-1 angles.
+    A node's parameters: declared from specs, validated at start-up and at run time.
 
-    Either may be None; both given must agree within :data:`INITIAL_ATTITUDE_AGREEMENT`;
-    neither means the identity. ``names`` are the two parameters' names, for the messages.
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The node to declare them on (in its ``__init__``).
+    specs : sequence of ParameterSpec
+        The node's parameters; names not among them pass the validator unchanged.
+    combination : callable, optional
+        ``combination(values)`` with the dict of every canonical value: raise
+        :class:`ParameterError` when values that must agree do not. Run at start-up once all are
+        declared, and at run time on the current values updated by the change.
+    on_change : callable, optional
+        ``on_change(changes)`` with the dict of accepted run-time changes (canonical values),
+        after rclpy has stored them.
+
+    Attributes
+    ----------
+    values : dict
+        Name -> canonical value, kept current.
+
+    Raises
+    ------
+    ParameterError
+        From the constructor, for the first start-up value refused.
+
     """
-    warnings = []
-    result = (0.0, 0.0, 0.0, 1.0)
-    if quaternion is not None:
-        norm = math.sqrt(sum(v * v for v in quaternion))
-        if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-            warnings.append(f'{names[0]} has norm {norm:.9g}; normalised')
-        result = tuple(float(v) for v in quaternion_normalize(quaternion))
-    if euler_321 is not None:
-        roll, pitch, yaw = euler_321
-        from_euler = tuple(float(v) for v in euler_to_quaternion((yaw, pitch, roll), '321'))
-        if quaternion is not None:
-            disagreement = float(quaternion_angle_between(result, from_euler))
-            if disagreement > INITIAL_ATTITUDE_AGREEMENT:
-                raise ParameterError(
-                    names[1], f'disagrees with {names[0]} by {disagreement:.3g} rad; give '
-                    'one of them, or both consistent')
-        else:
-            result = from_euler
-    return result, warnings
 
+    def __init__(self, node, specs, combination=None, on_change=None):
+        self._specs = {spec.name: spec for spec in specs}
+        self._combination = combination
+        self._on_change = on_change
+        self._refusal = None
+        self.values = {}
+        node.add_on_set_parameters_callback(self._validate)
+        for spec in specs:
+            self.values[spec.name] = self._declare(node, spec)
+        if combination is not None:
+            combination(dict(self.values))
+        node.add_post_set_parameters_callback(self._changed)
 
-def build_config(values):
-    """Return ``(SimulatorConfig, warnings)`` from validated values, checking combinations."""
-    if values['real_time_factor'] == 0.0 and not values['publish_clock']:
-        raise ParameterError(
-            'real_time_factor', '0 (as fast as possible) requires publish_clock: true, '
-            'or nothing else in the graph can follow the simulation time')
-    if values['inertial_frame_id'] == values['body_frame_id']:
-        raise ParameterError('body_frame_id', 'must differ from inertial_frame_id')
-    quaternion, warnings = attitude_from_parameters(values.get('initial_quaternion'),
-                                                    values.get('initial_euler_321'))
-    config = SimulatorConfig(
-        inertia=Inertia.from_values(values['inertia']),
-        initial_quaternion=quaternion,
-        initial_body_rates=tuple(values['initial_body_rates']),
-        integration_step_ns=seconds_to_nanoseconds(values['integration_step']),
-        integrator=values['integrator'],
-        publish_rate=values['publish_rate'],
-        torque_timeout_ns=seconds_to_nanoseconds(values['torque_timeout']),
-        max_torque=values['max_torque'],
-    )
-    return config, warnings
+    def _declare(self, node, spec):
+        # A dumped null among the overrides (rcl reads it back as the string 'null') is declared
+        # ignoring the override, so the parameter stays unset. rclpy 7.1 has no public read of
+        # the overrides, and a read-only parameter cannot be undeclared and declared again.
+        override = getattr(node, '_parameter_overrides', {}).get(spec.name)
+        ignore = spec.default is None and override is not None and is_dumped_null(override.value)
+        try:
+            (parameter,) = node.declare_parameters(
+                '', [(spec.name, spec.default, spec.descriptor())], ignore_override=ignore)
+        except InvalidParameterValueException:
+            # rclpy wraps the validator's reason in boilerplate; the reason alone is the line.
+            raise self._refusal from None
+        return spec.validate(parameter.value)
 
+    def _validate(self, parameters):
+        try:
+            changes = {p.name: self._specs[p.name].validate(p.value)
+                       for p in parameters if p.name in self._specs}
+            if changes and self._combination is not None and \
+                    self._specs.keys() <= self.values.keys():
+                self._combination({**self.values, **changes})
+        except ParameterError as error:
+            self._refusal = error
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
 
-def seconds_to_nanoseconds(seconds):
-    """Round a duration in seconds to whole nanoseconds (an int)."""
-    return int(round(seconds * NANOSECONDS_PER_SECOND))
+    def _changed(self, parameters):
+        # Registered after the declarations: only run-time changes arrive here.
+        changes = {p.name: self._specs[p.name].validate(p.value)
+                   for p in parameters if p.name in self._specs}
+        self.values.update(changes)
+        if changes and self._on_change is not None:
+            self._on_change(changes)

@@ -34,11 +34,10 @@ from attitude_sim.core.control import SlewController
 from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                          vector3_values)
 from attitude_sim.nodes.node_main import run_node
-from attitude_sim.nodes.parameters import (attitude_from_parameters, is_dumped_null,
-                                           ParameterError, SPECS, validate_value)
+from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec, Range
+from attitude_sim.nodes.plant_parameters import (attitude_from_parameters, INERTIA,
+                                                 nonzero_quaternion)
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -53,51 +52,29 @@ INPUT_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE)
 MAX_PENDING_STATES = 50
 LOG_PERIOD_S = 5.0
 
-# name: (default, description, (low, high) for scalars, changeable at run time)
-PARAMETERS = {
-    'inertia': (SPECS['inertia'].default, SPECS['inertia'].description, None, False),
-    'target_quaternion': (None, 'Target attitude (x, y, z, w), body orientation in the inertial '
-                          'frame; normalised. Default: identity.', None, True),
-    'target_euler_321': (None, 'Target attitude as 3-2-1 Euler angles (roll, pitch, yaw), rad; '
-                         'may be given with target_quaternion only if both agree.', None, True),
-    'natural_frequency': (0.2, 'Closed-loop natural frequency wn, rad/s (Kp = wn^2 I).',
-                          (1e-6, 100.0), True),
-    'damping_ratio': (1.0, 'Closed-loop damping ratio zeta (Kd = 2 zeta wn I); 1 = critical.',
-                      (1e-3, 10.0), True),
-    'max_torque': (0.0, 'Per-axis torque saturation, N m; 0 = none.', (0.0, 1e9), True),
-}
+CONTROLLER_PARAMETERS = (
+    INERTIA,
+    ParameterSpec('target_quaternion', 'doubles', None,
+                  'Target attitude (x, y, z, w), body orientation in the inertial frame; '
+                  'normalised. Not set: identity.', lengths=(4,), check=nonzero_quaternion,
+                  read_only=False),
+    ParameterSpec('target_euler_321', 'doubles', None,
+                  'Target attitude as 3-2-1 Euler angles (roll, pitch, yaw), rad; may be given '
+                  'with target_quaternion only if both agree.', lengths=(3,), read_only=False),
+    ParameterSpec('natural_frequency', 'double', 0.2,
+                  'Closed-loop natural frequency wn, rad/s (Kp = wn^2 I).',
+                  bounds=Range(1e-6, 100.0), read_only=False),
+    ParameterSpec('damping_ratio', 'double', 1.0,
+                  'Closed-loop damping ratio zeta (Kd = 2 zeta wn I); 1 = critical.',
+                  bounds=Range(1e-3, 10.0), read_only=False),
+    ParameterSpec('max_torque', 'double', 0.0, 'Per-axis torque saturation, N m; 0 = none.',
+                  bounds=Range(0.0, 1e9), read_only=False),
+)
 
 
-def validate_controller_value(name, value):
-    """
-    Check one of the controller's parameters; return it in canonical form.
-
-    Raises :class:`attitude_sim.nodes.parameters.ParameterError`. Unknown names pass unchanged.
-    """
-    if name not in PARAMETERS or name == 'inertia':
-        return validate_value(name, value)  # the plant's own check for the shared name
-    default, _, limits = PARAMETERS[name][:3]
-    if value is None or (default is None and is_dumped_null(value)):
-        return None
-    if limits is None:
-        count = 4 if name == 'target_quaternion' else 3
-        if isinstance(value, (str, bool)) or not hasattr(value, '__len__') or \
-                len(value) != count or not all(math.isfinite(float(v)) for v in value):
-            raise ParameterError(name, f'expected {count} finite numbers, got {value!r}')
-        numbers = [float(v) for v in value]
-        if name == 'target_quaternion' and not math.hypot(*numbers) > 0.0:
-            raise ParameterError(name, 'the zero quaternion is not a rotation')
-        return numbers
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-            not limits[0] <= value <= limits[1]:
-        raise ParameterError(name, f'expected a number in [{limits[0]:g}, {limits[1]:g}], '
-                             f'got {value!r}')
-    return float(value)
-
-
-def target_from(target_quaternion, target_euler_321):
+def target_from(values):
     """Return the target quaternion from the two optional parameters (either-or, as the plant)."""
-    return attitude_from_parameters(target_quaternion, target_euler_321,
+    return attitude_from_parameters(values['target_quaternion'], values['target_euler_321'],
                                     ('target_quaternion', 'target_euler_321'))[0]
 
 
@@ -106,27 +83,12 @@ class SlewControllerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('slew_controller', **kwargs)
-        self._refusal = None  # the last ParameterError of the validator, for start-up errors
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        values = {}
-        for name, (default, description, limits, dynamic) in PARAMETERS.items():
-            descriptor = ParameterDescriptor(
-                name=name, description=description, read_only=not dynamic,
-                dynamic_typing=True)  # YAML integers (`max_torque: 0`) are fine
-            if limits is not None:
-                descriptor.floating_point_range = [FloatingPointRange(
-                    from_value=limits[0], to_value=limits[1], step=0.0)]
-            try:
-                self.declare_parameter(name, default, descriptor)
-            except InvalidParameterValueException as error:
-                # rclpy wraps the reason in boilerplate: say it in one plain line instead.
-                raise self._refusal or ParameterError(
-                    name, str(error).partition('Reason: ')[2].rpartition(':')[0]) from None
-            values[name] = validate_controller_value(name, self.get_parameter(name).value)
-        self._law = SlewController(
-            values['inertia'], target_from(values['target_quaternion'],
-                                           values['target_euler_321']),
-            values['natural_frequency'], values['damping_ratio'], values['max_torque'])
+        values = DeclaredParameters(self, CONTROLLER_PARAMETERS, target_from,
+                                    self._apply_parameters).values
+        self._law = SlewController(values['inertia'], target_from(values),
+                                   values['natural_frequency'], values['damping_ratio'],
+                                   values['max_torque'])
+        self._values = values
         self._pending = {}  # stamp ns -> [quaternion message, body-rates message]
         self._torque = Vector3Stamped()  # frame_id '' = body axes
         self._error = Vector3Stamped()
@@ -144,36 +106,15 @@ class SlewControllerNode(Node):
             f'max_torque {values["max_torque"]:g} N m')
 
     # -- parameters ---------------------------------------------------------------------------
-    def _validate_parameters(self, parameters):
-        changed = {p.name: p.value for p in parameters}
-        try:
-            for name, value in changed.items():
-                validate_controller_value(name, value)
-            if {'target_quaternion', 'target_euler_321'} & changed.keys():
-                target_from(*(validate_controller_value(name, changed[name] if name in changed
-                                                        else self._current(name))
-                              for name in ('target_quaternion', 'target_euler_321')))
-        except ParameterError as error:
-            self._refusal = error
-            return SetParametersResult(successful=False, reason=str(error))
-        return SetParametersResult(successful=True)
-
-    def _current(self, name):
-        return self.get_parameter(name).value if self.has_parameter(name) else None
-
-    def _apply_parameters(self, parameters):
-        if not hasattr(self, '_law'):
-            return  # still declaring: __init__ reads the values itself
-        names = {p.name for p in parameters}
-        if {'target_quaternion', 'target_euler_321'} & names:
-            self._law.set_target(target_from(self._current('target_quaternion'),
-                                             self._current('target_euler_321')))
+    def _apply_parameters(self, changes):
+        values = self._values  # already updated with the changes
+        if {'target_quaternion', 'target_euler_321'} & changes.keys():
+            self._law.set_target(target_from(values))
             self.get_logger().info(f'new target {self._law.target_quaternion} (x, y, z, w)')
-        if {'natural_frequency', 'damping_ratio'} & names:
-            self._law.set_gains(self._current('natural_frequency'),
-                                self._current('damping_ratio'))
-        if 'max_torque' in names:
-            self._law.set_max_torque(self._current('max_torque'))
+        if {'natural_frequency', 'damping_ratio'} & changes.keys():
+            self._law.set_gains(values['natural_frequency'], values['damping_ratio'])
+        if 'max_torque' in changes:
+            self._law.set_max_torque(values['max_torque'])
 
     # -- state in, torque out -----------------------------------------------------------------
     def _on_quaternion(self, message):
@@ -222,7 +163,7 @@ class SlewControllerNode(Node):
 
 def main(args=None):
     """Run slew_controller; exit 2 with one line on a bad start-up parameter."""
-    return run_node('slew_controller', SlewControllerNode, (ParameterError,), args=args)
+    return run_node('slew_controller', SlewControllerNode, args=args)
 
 
 if __name__ == '__main__':

@@ -1,0 +1,103 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_node's outputs: the per-sample state topics, ``/clock`` and ``/diagnostics``.
+
+Every message of one sample carries the same stamp, the sample's simulation time. One message
+object per topic is refilled for every sample: ``publish()`` serialises it at once, and building
+fresh messages would cost more than the rest of a sample.
+"""
+
+from attitude_sim.nodes.messages import set_quaternion, set_vector3, stamp_from_nanoseconds
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu
+
+# Reliable, volatile, keep-last 10: what `ros2 bag record`, RViz and PlotJuggler ask by default.
+STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# Only the newest time matters; reliable publishers also serve best-effort /clock readers.
+CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+# Diagnostic levels by name, for the statuses the node composes.
+LEVELS = {'OK': DiagnosticStatus.OK, 'WARN': DiagnosticStatus.WARN,
+          'ERROR': DiagnosticStatus.ERROR}
+
+
+def create_output_publisher(node, message_type, topic, qos=STATE_QOS):
+    """Create a publisher without QoS-event handlers (each is one more entity per cycle)."""
+    return node.create_publisher(
+        message_type, topic, qos,
+        # An incompatible subscriber still warns on its own side.
+        event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
+
+
+class SampleOutputs:
+    """
+    The state topics of every sample, and ``/clock`` when the plant publishes it.
+
+    ``attitude/euler`` holds the 3-2-1 angles reversed from the Python API's digit order:
+    ``x`` = roll, ``y`` = pitch, ``z`` = yaw.
+    """
+
+    def __init__(self, node, inertial_frame, body_frame, publish_clock):
+        self._quaternion = QuaternionStamped()
+        self._euler = Vector3Stamped()
+        self._rates = Vector3Stamped()
+        self._momentum = Vector3Stamped()
+        self._imu = Imu()
+        self._imu.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration data
+        for message, frame in ((self._quaternion, inertial_frame), (self._euler, inertial_frame),
+                               (self._rates, body_frame), (self._momentum, inertial_frame),
+                               (self._imu, body_frame)):
+            message.header.frame_id = frame
+        self._pub_quaternion = create_output_publisher(node, QuaternionStamped,
+                                                       'attitude/quaternion')
+        self._pub_euler = create_output_publisher(node, Vector3Stamped, 'attitude/euler')
+        self._pub_rates = create_output_publisher(node, Vector3Stamped, 'attitude/body_rates')
+        self._pub_imu = create_output_publisher(node, Imu, 'attitude/imu')
+        self._pub_momentum = create_output_publisher(node, Vector3Stamped,
+                                                     'attitude/angular_momentum')
+        self._clock = Clock()
+        self._pub_clock = (create_output_publisher(node, Clock, '/clock', CLOCK_QOS)
+                           if publish_clock else None)
+
+    def publish(self, sample):
+        """Publish one sample on every state topic (``/clock`` first: the time it belongs to)."""
+        if self._pub_clock is not None:
+            stamp_from_nanoseconds(sample.time_ns, self._clock.clock)
+            self._pub_clock.publish(self._clock)
+        stamp = stamp_from_nanoseconds(sample.time_ns, self._quaternion.header.stamp)
+        set_quaternion(self._quaternion.quaternion, sample.quaternion)
+        self._pub_quaternion.publish(self._quaternion)
+        for message, publisher, values in (
+                (self._euler, self._pub_euler, sample.euler_321),
+                (self._rates, self._pub_rates, sample.body_rates),
+                (self._momentum, self._pub_momentum, sample.angular_momentum)):
+            message.header.stamp = stamp
+            set_vector3(message.vector, values)
+            publisher.publish(message)
+        imu = self._imu
+        imu.header.stamp = stamp
+        set_quaternion(imu.orientation, sample.quaternion)
+        set_vector3(imu.angular_velocity, sample.body_rates)
+        self._pub_imu.publish(imu)
+
+
+class DiagnosticsOutput:
+    """``/diagnostics``: one ``DiagnosticStatus`` of the plant, stamped with simulation time."""
+
+    def __init__(self, node):
+        self._publisher = create_output_publisher(node, DiagnosticArray, '/diagnostics')
+        self._name = f'{node.get_fully_qualified_name()}: attitude plant'
+        self._hardware_id = node.get_fully_qualified_name()
+
+    def publish(self, time_ns, level, message, values):
+        """Publish a status of ``level`` ('OK', 'WARN', 'ERROR') with ``(key, text)`` values."""
+        status = DiagnosticStatus(level=LEVELS[level], name=self._name,
+                                  hardware_id=self._hardware_id, message=message)
+        status.values = [KeyValue(key=key, value=value) for key, value in values]
+        array = DiagnosticArray(status=[status])
+        stamp_from_nanoseconds(time_ns, array.header.stamp)
+        self._publisher.publish(array)
