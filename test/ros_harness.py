@@ -30,6 +30,9 @@ INSTALLED_SITE_PACKAGES = ROOT / 'install' / 'attitude_sim' / 'lib' / \
 INSTALL_ENV = {'PYTHONPATH': os.pathsep.join(
     [str(INSTALLED_SITE_PACKAGES), os.environ.get('PYTHONPATH', '')])}
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+#: How long a functional test waits for a condition (s): long enough for a loaded 2-core
+#: machine running a second test suite; a passing test never waits for it.
+DEADLINE_S = 60.0
 
 
 @contextlib.contextmanager
@@ -106,7 +109,7 @@ def assert_clean_exit(returncode, err, what=''):
     assert returncode == 0 and not found, (what, returncode, found, err[-2000:])
 
 
-def stop(process, sig=signal.SIGINT, timeout_s=10):
+def stop(process, sig=signal.SIGINT, timeout_s=DEADLINE_S):
     """Signal ``process`` and return ``(returncode, stdout, stderr)``."""
     if process.poll() is None:
         process.send_signal(sig)

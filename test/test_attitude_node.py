@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import Collector, ros_context, spin_for, spin_until, stamp_ns
+from ros_harness import Collector, DEADLINE_S, ros_context, spin_for, spin_until, stamp_ns
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
@@ -59,7 +59,7 @@ def vector(message):
 def test_torque_free_outputs_agree_with_each_other_and_with_the_pure_simulator():
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, **FAST)
-        spin_until(executor, lambda: got.count('attitude/imu') >= 300, 30, '300 samples')
+        spin_until(executor, lambda: got.count('attitude/imu') >= 300, DEADLINE_S, '300 samples')
         executor.remove_node(node)
         node.destroy_node()
     n = min(got.count(t) for t in TOPICS if t != '/diagnostics')
@@ -116,10 +116,12 @@ def test_torque_step_about_a_principal_axis_from_rest_gives_m_t_over_i():
         node, probe, got = rig(context, executor, initial_body_rates=[0.0, 0.0, 0.0],
                                real_time_factor=5.0)
         publisher, message = publish_torque(probe, (0.0, 0.7, 0.0))
-        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0,
+                   DEADLINE_S, 'discovery')
         publisher.publish(message)
         spin_until(executor, lambda: got.count('attitude/body_rates') > 0 and
-                   vector(got.messages['attitude/body_rates'][-1])[1] > 0.05, 20, 'spin-up')
+                   vector(got.messages['attitude/body_rates'][-1])[1] > 0.05,
+                   DEADLINE_S, 'spin-up')
     rates = [(stamp_ns(m) * 1e-9, vector(m)) for m in got.messages['attitude/body_rates']]
     moving = [(t, w) for t, w in rates if w[1] > 0]
     # Slope between any two samples under torque is exactly M / I_y.
@@ -134,17 +136,19 @@ def test_inertial_torque_acts_as_its_body_frame_rotation():
         node, probe, got = rig(context, executor, initial_body_rates=[0.0, 0.0, 0.0],
                                initial_euler_321=[0.0, 0.0, math.pi / 2], real_time_factor=5.0)
         publisher, message = publish_torque(probe, (0.7, 0.0, 0.0), frame='world')
-        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0,
+                   DEADLINE_S, 'discovery')
         publisher.publish(message)
         spin_until(executor, lambda: got.count('attitude/body_rates') > 0 and
-                   abs(vector(got.messages['attitude/body_rates'][-1])[1]) > 0.05, 20, 'spin')
+                   abs(vector(got.messages['attitude/body_rates'][-1])[1]) > 0.05,
+                   DEADLINE_S, 'spin')
     w = vector(got.messages['attitude/body_rates'][-1])
     assert w[1] < 0 and abs(w[0]) < 1e-12 * abs(w[1]) and abs(w[2]) < 1e-12 * abs(w[1])
 
 
 def call(executor, node, service_type, name, request):
     client = node.create_client(service_type, name)
-    assert client.wait_for_service(timeout_sec=10), name
+    assert client.wait_for_service(timeout_sec=DEADLINE_S), name
     future = client.call_async(request)
     spin_until(executor, future.done, 10, name)
     return future.result()
@@ -153,7 +157,7 @@ def call(executor, node, service_type, name, request):
 def test_pause_stops_publishing_and_reset_republishes_the_initial_state():
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, **FAST)
-        spin_until(executor, lambda: got.count('attitude/quaternion') > 50, 20, 'samples')
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 50, DEADLINE_S, 'samples')
         assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
                     SetBool.Request(data=True)).success
         spin_for(executor, 0.2)
@@ -177,7 +181,8 @@ def test_bad_torque_input_is_dropped_without_touching_the_state():
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, real_time_factor=2.0)
         publisher, message = publish_torque(probe, (math.nan, 0.0, 0.0))
-        spin_until(executor, lambda: publisher.get_subscription_count() > 0, 10, 'discovery')
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0,
+                   DEADLINE_S, 'discovery')
         bad = [((math.nan, 0.0, 0.0), ''), ((0.0, math.inf, 0.0), 'body'),
                ((1.0, 1.0, 1.0), 'moon'), ((-math.inf, 0.0, 1.0), 'world')]
         for k in range(2000):
@@ -186,7 +191,7 @@ def test_bad_torque_input_is_dropped_without_touching_the_state():
             publisher.publish(message)
             if k % 20 == 0:
                 executor.spin_once(timeout_sec=0)
-        spin_until(executor, lambda: got.count('attitude/quaternion') > 100, 20, 'samples')
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 100, DEADLINE_S, 'samples')
         assert node._rejected_commands > 0
     reference = AttitudeSimulator(SimulatorConfig(
         inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
@@ -229,6 +234,6 @@ def test_run_time_parameters_change_and_bad_values_are_refused():
             (result,) = node.set_parameters([Parameter('publish_rate', value=bad)])
             assert result.reason == f"parameter 'publish_rate': must be finite, got {bad}"
         executor.add_node(probe)
-        spin_until(executor, lambda: got.count('attitude/quaternion') > 20, 20, 'samples')
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 20, DEADLINE_S, 'samples')
     stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
     assert set(np.diff(stamps[-10:])) == {50_000_000}

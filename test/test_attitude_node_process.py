@@ -19,8 +19,8 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
-from ros_harness import (assert_clean_exit, Collector, ROOT, ros_context, spin_until, stamp_ns,
-                         start_executable, stop)
+from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ROOT, ros_context, spin_until,
+                         stamp_ns, start_executable, stop)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool
 
@@ -39,7 +39,8 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
         probe = rclpy.create_node('probe', context=context)
         executor.add_node(probe)
         got = Collector(probe, {topic: kind})
-        spin_until(executor, lambda: got.count(topic) >= samples, 20, f'{samples} on {topic}')
+        spin_until(executor, lambda: got.count(topic) >= samples,
+                   DEADLINE_S, f'{samples} on {topic}')
     returncode, _, err = stop(process, sig)
     return got.messages[topic], returncode, err
 
@@ -59,7 +60,7 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
 ])
 def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
     process = start_executable('attitude_node', *arguments)
-    _, err = process.communicate(timeout=20)
+    _, err = process.communicate(timeout=DEADLINE_S)
     assert process.returncode == 2, err
     # The node's own line only: not rclpy's "Invalid parameter value (...) for parameter".
     lines = err.strip().splitlines()
@@ -77,7 +78,7 @@ def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment)
 ])
 def test_malformed_ros_args_exit_2_with_one_line(executable, arguments, fragment):
     process = start_executable(executable, *arguments)
-    _, err = process.communicate(timeout=20)
+    _, err = process.communicate(timeout=DEADLINE_S)
     assert process.returncode == 2, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f'{executable}: bad --ros-args: ') and \
@@ -152,7 +153,7 @@ def test_signals_while_services_are_called_flat_out_shut_down_cleanly(sig):
             probe = rclpy.create_node('probe', context=context)
             executor.add_node(probe)
             client = probe.create_client(SetBool, '/attitude_dynamics/pause')
-            spin_until(executor, client.service_is_ready, 20, 'the pause service')
+            spin_until(executor, client.service_is_ready, DEADLINE_S, 'the pause service')
             answered = 0
             deadline = time.monotonic() + 20
             while process.poll() is None and time.monotonic() < deadline:
@@ -178,7 +179,7 @@ def test_two_spacecraft_in_two_namespaces_do_not_clash():
             got = Collector(probe, {'/sat1/attitude/body_rates': Vector3Stamped,
                                     '/sat2/attitude/body_rates': Vector3Stamped})
             spin_until(executor, lambda: min(got.count(t) for t in got.messages) >= 5 and
-                       len(got.messages) == 2, 20, 'both spacecraft')
+                       len(got.messages) == 2, DEADLINE_S, 'both spacecraft')
     finally:
         for process in (one, two):
             assert stop(process)[0] == 0
@@ -209,12 +210,15 @@ def record_fast_run(sim_seconds):
                 probe.create_subscription(types.get(topic, Vector3Stamped), topic,
                                           received[topic].append, 1000, raw=True)
             client = probe.create_client(SetBool, '/attitude_dynamics/pause')
-            assert client.wait_for_service(timeout_sec=20)
-            spin_until(executor, lambda: all(
-                probe.count_publishers(t) for t in topics), 20, 'publishers')
-            time.sleep(1.0)  # let every subscription match before the first sample
+            assert client.wait_for_service(timeout_sec=DEADLINE_S)
+            # Our readers matched the plant's writers; the writers' side of the same match
+            # completes in the same discovery exchange (not observable from here): a margin.
+            spin_until(executor, lambda: all(s.get_publisher_count() > 0
+                                             for s in probe.subscriptions),
+                       DEADLINE_S, 'matched subscriptions')
+            time.sleep(0.5)
             future = client.call_async(SetBool.Request(data=False))
-            spin_until(executor, future.done, 10, 'resume')
+            spin_until(executor, future.done, DEADLINE_S, 'resume')
             samples = sim_seconds * 10 + 1
             spin_until(executor, lambda: min(len(v) for v in received.values()) >= samples,
                        60, f'{samples} samples per topic')
@@ -247,7 +251,8 @@ def test_torque_flood_neither_crashes_nor_corrupts_the_state():
             executor.add_node(probe)
             got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
             publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
-            spin_until(executor, lambda: publisher.get_subscription_count() > 0, 20, 'node')
+            spin_until(executor, lambda: publisher.get_subscription_count() > 0,
+                       DEADLINE_S, 'node')
             message = Vector3Stamped()
             for sent in range(30_000):  # as fast as this process can (rates: bench/)
                 (message.vector.x, message.vector.y, message.vector.z), \
@@ -291,7 +296,7 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
             executor.add_node(probe)
             got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
             spin_until(executor, lambda: all(p.get_subscription_count() > 0 for p in publishers)
-                       and got.count('attitude/body_rates') > 0, 20, 'matched both ways')
+                       and got.count('attitude/body_rates') > 0, DEADLINE_S, 'matched both ways')
             flood, final = Vector3Stamped(), Vector3Stamped()
             flood.vector.x, flood.vector.y = 0.01, -0.02
             for round_ in range(5):
@@ -335,18 +340,19 @@ def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so
             pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
             parameters = AsyncParameterClient(probe, '/attitude_dynamics')
             spin_until(executor, lambda: pause.service_is_ready() and
-                       parameters.services_are_ready(), 20, 'services')
+                       parameters.services_are_ready(), DEADLINE_S, 'services')
             spin_until(executor, lambda: any(achieved(m) for m in got.messages['/diagnostics']),
                        30, 'an achieved factor in /diagnostics')
             for data in (True, False, True, False):
                 future = pause.call_async(SetBool.Request(data=data))
-                spin_until(executor, future.done, 20, f'pause {data}')
+                spin_until(executor, future.done, DEADLINE_S, f'pause {data}')
                 assert future.result().success
             future = parameters.set_parameters([Parameter('max_torque', value=0.5)])
-            spin_until(executor, future.done, 20, 'set_parameters')
+            spin_until(executor, future.done, DEADLINE_S, 'set_parameters')
             assert future.result().results[0].successful
             count = got.count('/diagnostics')
-            spin_until(executor, lambda: got.count('/diagnostics') > count, 20, 'diagnostics')
+            spin_until(executor, lambda: got.count('/diagnostics') > count,
+                       DEADLINE_S, 'diagnostics')
     finally:
         returncode, _, err = stop(process)
     status = got.messages['/diagnostics'][-1].status[0]

@@ -21,8 +21,8 @@ import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import (assert_clean_exit, Collector, RELIABLE, ros_context, spin_until,
-                         stamp_ns, start_executable, stop)
+from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, RELIABLE, ros_context,
+                         spin_until, stamp_ns, start_executable, stop)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 from test_rotations_support import scipy_sequence
@@ -32,7 +32,7 @@ INPUTS = {'quaternion_in': QuaternionStamped, 'euler_in': Vector3Stamped, 'imu_i
 OUTPUTS = {'euler_out': Vector3Stamped, 'axis_angle_out': Vector3Stamped,
            'euler_rates_out': Vector3Stamped, 'quaternion_out': QuaternionStamped}
 SEQUENCES = sorted(EULER_SEQUENCES)
-TIMEOUT_S = 10.0
+TIMEOUT_S = DEADLINE_S
 
 
 class Rig:
@@ -389,7 +389,7 @@ def test_a_signal_in_the_middle_of_a_stream_is_a_clean_exit(sig):
 
 def test_installed_executable_refuses_a_bad_sequence_with_one_line_and_exit_2():
     process = start_executable('conversion_node', '-p', 'sequence:=322')
-    _, err = process.communicate(timeout=20)
+    _, err = process.communicate(timeout=DEADLINE_S)
     returncode = process.returncode
     lines = [line for line in err.splitlines() if line.strip()]
     assert returncode == 2 and len(lines) == 1, err

@@ -18,7 +18,7 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (Collector, RELIABLE, ros_context, spin_for, spin_until,
+from ros_harness import (Collector, DEADLINE_S, RELIABLE, ros_context, spin_for, spin_until,
                          start_executable, stop)
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
@@ -55,7 +55,7 @@ def call(executor, node, service_type, name, request):
     client = node.create_client(service_type, name)
     spin_until(executor, client.service_is_ready, 10, name)
     future = client.call_async(request)
-    spin_until(executor, future.done, 10, f'{name} answer')
+    spin_until(executor, future.done, DEADLINE_S, f'{name} answer')
     return future.result()
 
 
@@ -77,7 +77,7 @@ def plant_bag(tmp_path_factory):
         for node in (plant, recorder_node, probe):
             executor.add_node(node)
         spin_until(executor, lambda: all(recorder_node.count_publishers(t)
-                                         for t in SAMPLE_TOPICS), 10, 'the plant')
+                                         for t in SAMPLE_TOPICS), DEADLINE_S, 'the plant')
         assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
                     SetBool.Request(data=False)).success
         spin_until(executor, lambda: recorder.counts.get('/attitude/quaternion', 0) >= SAMPLES,
@@ -213,7 +213,7 @@ def test_attitude_record_cli_records_namespaced_and_discovered_topics_until_sigi
         chatter = probe.create_publisher(String, '/chatter', RELIABLE)
         # /chatter's type is found in the graph, so it is subscribed once it is published.
         spin_until(executor, lambda: probe.count_subscribers('/sat1/torque') and
-                   probe.count_subscribers('/chatter'), 20, 'the recorder')
+                   probe.count_subscribers('/chatter'), DEADLINE_S, 'the recorder')
         for k in range(5):
             message = Vector3Stamped()
             message.vector.x = float(k)

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import Collector, RELIABLE, ros_context, spin_until, stamp_ns
+from ros_harness import Collector, DEADLINE_S, RELIABLE, ros_context, spin_until, stamp_ns
 from scipy.spatial.transform import Rotation
 
 # The example CubeSat of config/attitude_sim.yaml: full tensor, tip-off tumble, 2 mN m.
@@ -160,7 +160,7 @@ def test_node_pairs_states_by_stamp_and_answers_each_with_a_stamped_torque():
         executor.add_node(node)
         executor.add_node(probe)
         spin_until(executor, lambda: node.count_publishers('attitude/body_rates') and
-                   probe.count_subscribers('attitude/body_rates'), 10, 'matching')
+                   probe.count_subscribers('attitude/body_rates'), DEADLINE_S, 'matching')
         state = QuaternionStamped()
         state.header.stamp.sec = 3
         state.quaternion.w = 1.0
@@ -172,7 +172,7 @@ def test_node_pairs_states_by_stamp_and_answers_each_with_a_stamped_torque():
         rates_pub.publish(rates)
         rates.header.stamp.sec = 3
         rates_pub.publish(rates)
-        spin_until(executor, lambda: got.count('slew/error') >= 1, 10, 'the command')
+        spin_until(executor, lambda: got.count('slew/error') >= 1, DEADLINE_S, 'the command')
         for _ in range(20):
             executor.spin_once(timeout_sec=0.01)
         # A runtime target change is validated against the other target parameter.
