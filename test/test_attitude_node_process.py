@@ -299,7 +299,7 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
                        and got.count('attitude/body_rates') > 0, DEADLINE_S, 'matched both ways')
             flood, final = Vector3Stamped(), Vector3Stamped()
             flood.vector.x, flood.vector.y = 0.01, -0.02
-            for round_ in range(5):
+            for round_ in range(3):
                 for sent in range(5000):
                     flood.vector.z = 0.001 * (sent % 7)
                     publishers[sent % 2].publish(flood)

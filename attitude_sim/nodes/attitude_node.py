@@ -5,13 +5,15 @@ attitude_node: the ROS 2 shell around :class:`attitude_sim.core.simulator.Attitu
 
 Torque in (``torque``), attitude out (``attitude/*``, ``/diagnostics``, ``/clock``); the ROS API
 is the contract in ``docs/interface.md``. The physics lives in the simulator, the pace in the
-pacer; this module translates messages and parameters into calls on them and decides when to
-integrate.
+pacer, pause/step/limit/lockstep in the run control; this module translates messages and
+parameters into calls on them.
 
 Stepping: the timer (steady clock) integrates in bursts of at most :data:`BURST_BUDGET_S` of
 wall time per callback, towards the simulation time the pacer says is due (or without a limit
-as fast as possible), so torque commands, services and parameter calls are served between
-bursts whatever the factor asks of the machine.
+as fast as possible) and no further than the run control allows, so torque commands, services
+and parameter calls are served between bursts whatever the factor asks of the machine. The
+timer is cancelled while nothing may be integrated (paused, or waiting in lockstep) and reset by
+whatever ends the wait.
 """
 
 import math
@@ -19,17 +21,21 @@ import sys
 import time
 
 from attitude_sim.core.commands import SendingOrder
+from attitude_sim.core.lockstep import LockstepGate
 from attitude_sim.core.pacing import Pacer
+from attitude_sim.core.run_control import RunControl
 from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
-from attitude_sim.nodes.messages import all_finite, vector3_values
+from attitude_sim.nodes.messages import all_finite, nanoseconds_from_stamp, vector3_values
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters
 from attitude_sim.nodes.plant_outputs import DiagnosticsOutput, SampleOutputs, STATE_QOS
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
 from geometry_msgs.msg import Vector3Stamped
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.task import Future
 from std_srvs.srv import SetBool, Trigger
 
 # Wall-clock pacing wakes at least this often, so torque commands take effect promptly even
@@ -44,6 +50,8 @@ BURST_BUDGET_S = 0.002
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
 WARN_THROTTLE_S = 2.0
+# Lockstep waiting for ever repeats the sample it waits for this often (wall s).
+LOCKSTEP_REPEAT_PERIOD_S = 1.0
 
 
 class AttitudeNode(Node):
@@ -59,10 +67,16 @@ class AttitudeNode(Node):
             self.get_logger().warning(warning)
         self._inertial_frame = values['inertial_frame_id']
         self._body_frame = values['body_frame_id']
-        self._paused = values['start_paused']
 
         self._simulator = AttitudeSimulator(config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        gate = (LockstepGate(values['lockstep_inputs'],
+                             seconds_to_nanoseconds(values['lockstep_timeout']))
+                if values['lockstep'] else None)
+        self._run = RunControl(paused=values['start_paused'], gate=gate)
+        self._run.time_limit_ns = seconds_to_nanoseconds(values['sim_time_limit'])
+        self._step_answers = []  # futures of ~/step calls, resolved by the next sample
+        self._last_sample = None
         self._gimbal_lock_reported = False
         self._rejected_commands = 0
         self._torque_order = SendingOrder()  # by DDS source timestamps
@@ -74,16 +88,24 @@ class AttitudeNode(Node):
         self.create_subscription(Vector3Stamped, 'torque', self._on_torque, STATE_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
+        # A step's answer waits for its sample: in a group of its own, so that the default
+        # (mutually exclusive) group stays free for the timer and inputs that produce it.
+        self.create_service(Trigger, '~/step', self._on_step,
+                            callback_group=MutuallyExclusiveCallbackGroup())
         # The stepping timer runs on the steady clock: it must never wait on a /clock that this
         # node itself publishes (use_sim_time), nor jump with the system clock.
         self._timer = self.create_timer(1.0, self._on_timer, clock=self._steady,
-                                        autostart=not self._paused)
+                                        autostart=not self._run.paused)
+        self._timeout_timer = None
+        if gate is not None:
+            self._set_timeout_timer(values['lockstep_timeout'])
         self._pacer = Pacer(values['real_time_factor'], 0)
         self._set_pace(values['real_time_factor'])
         self.get_logger().info(
             f'integrating with {config.integrator} at {config.integration_step_ns} ns, '
             f'publishing at {values["publish_rate"]:g} Hz, real_time_factor '
-            f'{values["real_time_factor"]:g}' + (' (paused)' if self._paused else ''))
+            f'{values["real_time_factor"]:g}' + (', lockstep' if gate else '') +
+            (' (paused)' if self._run.paused else ''))
 
     # -- parameters ---------------------------------------------------------------------------
     def _apply_parameters(self, changes):
@@ -98,6 +120,12 @@ class AttitudeNode(Node):
             elif name == 'torque_timeout':
                 self._simulator.set_torque_limits(
                     torque_timeout_ns=seconds_to_nanoseconds(value))
+            elif name == 'lockstep_timeout' and self._run.gate is not None:
+                self._run.gate.timeout_ns = seconds_to_nanoseconds(value)
+                self._set_timeout_timer(value)
+            elif name == 'sim_time_limit':
+                self._run.time_limit_ns = seconds_to_nanoseconds(value)
+                self._wake()
 
     # -- time ---------------------------------------------------------------------------------
     def _set_pace(self, real_time_factor):
@@ -113,32 +141,81 @@ class AttitudeNode(Node):
 
     def _restart_pacing(self):
         """Anchor the pace at now (start, resume, reset, a new factor or rate)."""
-        if not self._paused:
-            self._timer.reset()  # also aligns the wake-ups with the new anchor
         self._pacer.anchor(self._steady.now().nanoseconds, self._simulator.time_ns)
+        self._wake()
+
+    def _set_timeout_timer(self, timeout_s):
+        """Make the lockstep wait's timer: its timeout, or the repeat period if it waits for ever."""
+        if self._timeout_timer is not None:
+            self.destroy_timer(self._timeout_timer)
+        self._timeout_timer = self.create_timer(timeout_s or LOCKSTEP_REPEAT_PERIOD_S,
+                                                self._on_lockstep_timer, clock=self._steady,
+                                                autostart=False)
+
+    def _wake(self):
+        """Let the stepping timer run again (it cancels itself when it is blocked)."""
+        self._timer.reset()
 
     def _integrate(self):
-        """Integrate towards the due simulation time for one burst; publish every sample."""
-        simulator, pacer = self._simulator, self._pacer
+        """Integrate for one burst, as far as pace and run control allow; publish the samples."""
+        simulator, pacer, run = self._simulator, self._pacer, self._run
         start_ns = simulator.time_ns
-        target_ns = pacer.target_ns(self._steady.now().nanoseconds, start_ns)
+        wall_ns = self._steady.now().nanoseconds
+        target_ns = None if run.stepping else pacer.target_ns(wall_ns, start_ns)
         chunk_ns = CHUNK_STEPS * simulator.integration_step_ns
         deadline = time.perf_counter() + BURST_BUDGET_S
+        blocked = None
         while True:
-            until_ns = simulator.time_ns + chunk_ns
-            if target_ns is not None:
-                until_ns = min(until_ns, target_ns)
-            before_ns = simulator.time_ns
-            for sample in simulator.advance(until_ns):
-                self._publish(sample)
-            if simulator.time_ns == before_ns or time.perf_counter() >= deadline:
+            blocked, limit_ns = run.allowance(simulator.time_ns, simulator.next_sample_ns,
+                                              wall_ns)
+            if blocked:
                 break
+            until_ns = simulator.time_ns + chunk_ns
+            for bound in (target_ns, limit_ns):
+                if bound is not None and bound < until_ns:
+                    until_ns = bound
+            before_ns = simulator.time_ns
+            samples = simulator.advance(until_ns)
+            for sample in samples:
+                self._publish(sample, wall_ns)
+            if (simulator.time_ns == before_ns and not samples) or \
+                    time.perf_counter() >= deadline:
+                break
+            wall_ns = self._steady.now().nanoseconds
         pacer.account(self._steady.now().nanoseconds, start_ns, simulator.time_ns,
                       simulator.integration_step_ns)
+        if blocked:
+            self._timer.cancel()  # nothing to do until something ends the block
+            if blocked == 'waiting':
+                self._timeout_timer.reset()
+            if run.limit_reached:
+                self.get_logger().info(
+                    f'paused at t = {simulator.time_ns * 1e-9:.9f} s: sim_time_limit reached',
+                    throttle_duration_sec=WARN_THROTTLE_S)
 
     def _on_timer(self):
-        if not self._paused:
-            self._integrate()
+        self._integrate()
+
+    def _on_lockstep_timer(self):
+        gate = self._run.gate
+        if not gate.waiting() or gate.complete() or self._run.paused and not self._run.stepping:
+            self._timeout_timer.cancel()  # answered in time, reset or paused meanwhile
+            return
+        stamp_s = gate.stamp_ns * 1e-9
+        if gate.timeout_ns:
+            self._timeout_timer.cancel()
+            self.get_logger().warning(
+                f'lockstep: no command for the sample at t = {stamp_s:.9f} s within '
+                'lockstep_timeout; going on with the commands held',
+                throttle_duration_sec=WARN_THROTTLE_S)
+            self._wake()
+            return
+        # Waiting for ever: repeat the sample (same stamp, same state) so that a controller
+        # that (re)starts meanwhile, and so missed it on the volatile topics, can answer it.
+        self._outputs.publish(self._last_sample)
+        self.get_logger().warning(
+            f'lockstep: still waiting for the commands of the sample at t = {stamp_s:.9f} s; '
+            'sample repeated', throttle_duration_sec=WARN_THROTTLE_S)
 
     # -- inputs -------------------------------------------------------------------------------
     def _on_torque(self, message, info):
@@ -151,20 +228,30 @@ class AttitudeNode(Node):
         if not all_finite(torque):
             self._reject(f'non-finite torque {torque} dropped; last good torque kept')
             return
-        if not self._torque_order.admit(info['source_timestamp']):
+        gate = self._run.gate
+        if gate is not None and 'torque' in gate.inputs:
+            # Lockstep: the stamp says which sample the command answers.
+            if gate.classify('torque', nanoseconds_from_stamp(message.header.stamp)) != \
+                    'current':
+                return
+        elif not self._torque_order.admit(info['source_timestamp']):
             return  # sent before the command in force (a flood's backlog trailing in)
-        # Bring the simulation up to now first, so the command acts from the next step after
-        # its arrival: latency at most one integration step.
-        if not self._paused and self._pacer.real_time_factor:
+        elif not self._run.paused and self._pacer.real_time_factor:
+            # Bring the simulation up to now first, so the command acts from the next step
+            # after its arrival: latency at most one integration step.
             self._integrate()
         self._simulator.set_torque_command(torque, inertial=frame == self._inertial_frame)
+        if gate is not None and gate.complete():
+            self._wake()
 
     def _reject(self, text):
         self._rejected_commands += 1
         self.get_logger().warning(text, throttle_duration_sec=WARN_THROTTLE_S)
 
+    # -- services -----------------------------------------------------------------------------
     def _on_reset(self, request, response):
         self._simulator.reset()
+        self._run.reset()
         self._torque_order.forget()
         self._next_diagnostics_ns = 0
         self._restart_pacing()
@@ -173,21 +260,38 @@ class AttitudeNode(Node):
         return response
 
     def _on_pause(self, request, response):
-        if request.data and not self._paused:
-            if self._pacer.real_time_factor:
+        run = self._run
+        if request.data and not run.paused:
+            if self._pacer.real_time_factor and not run.stepping:
                 self._integrate()
-            self._paused = True
-            self._timer.cancel()  # nothing to do until resumed; a 0 s timer would spin
-        elif not request.data and self._paused:
-            self._paused = False
+            run.pause()
+        elif not request.data and run.paused:
+            run.resume()
             self._restart_pacing()
         response.success = True
-        response.message = 'paused' if self._paused else 'running'
+        response.message = 'paused' if run.paused else 'running'
+        return response
+
+    async def _on_step(self, request, response):
+        if not self._run.request_step():
+            response.success = False
+            response.message = 'not paused: ~/step advances one sample of a paused plant'
+            return response
+        answer = Future()
+        self._step_answers.append(answer)
+        self._wake()
+        response.message = await answer
+        response.success = True
         return response
 
     # -- outputs ------------------------------------------------------------------------------
-    def _publish(self, sample):
+    def _publish(self, sample, wall_ns):
         self._outputs.publish(sample)
+        self._last_sample = sample
+        if self._run.published(sample.time_ns, wall_ns):
+            for answer in self._step_answers:
+                answer.set_result(f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
+            self._step_answers.clear()
         if sample.gimbal_lock and not self._gimbal_lock_reported:
             self.get_logger().warning(
                 f'gimbal lock at t = {sample.time_ns * 1e-9:.3f} s: pitch is +-90 deg, roll '
@@ -208,7 +312,7 @@ class AttitudeNode(Node):
             level, message = 'WARN', (
                 f'cannot keep real_time_factor {pacer.real_time_factor:g}: achieved '
                 f'{achieved:.3g}' if achieved is not None else 'falling behind the pace')
-        self._diagnostics.publish(sample.time_ns, level, message, (
+        values = [
             ('simulation_time_s', f'{sample.time_ns * 1e-9:.9f}'),
             ('kinetic_energy_J', repr(sample.kinetic_energy)),
             ('angular_momentum_norm_Nms', repr(math.hypot(*sample.angular_momentum))),
@@ -221,7 +325,14 @@ class AttitudeNode(Node):
             ('gimbal_lock', str(sample.gimbal_lock).lower()),
             ('torque_commands_rejected', str(self._rejected_commands)),
             ('torque_commands_stale', str(self._torque_order.stale)),
-        ))
+        ]
+        gate = self._run.gate
+        if gate is not None:
+            values += [('lockstep_timeouts', str(gate.timeouts)),
+                       ('lockstep_commands_stale', str(gate.stale)),
+                       ('lockstep_commands_duplicate', str(gate.duplicates)),
+                       ('lockstep_commands_future', str(gate.future))]
+        self._diagnostics.publish(sample.time_ns, level, message, values)
 
 
 def main(args=None):

@@ -23,6 +23,8 @@ from attitude_sim.nodes.parameters import ParameterError, ParameterSpec, Range
 INITIAL_ATTITUDE_AGREEMENT = 1e-9
 # A given quaternion further than this from unit norm is normalised with a warning.
 QUATERNION_NORM_TOLERANCE = 1e-6
+# Inputs lockstep can wait for (topic names, relative to the node's namespace).
+LOCKSTEP_INPUTS = ('torque',)
 # Principal moments outside this range (kg m^2) are no spacecraft: a 10 g chip-sat has ~1e-7,
 # the ISS ~1e8.
 INERTIA_RANGE = (1e-12, 1e12)
@@ -97,6 +99,17 @@ PLANT_PARAMETERS = (
     ParameterSpec('max_torque', 'double', 0.0,
                   'Per-component torque saturation, N m, in the frame the command is given in; '
                   '0 = none.', bounds=Range(0.0, 1e9), read_only=False),
+    ParameterSpec('lockstep', 'bool', False,
+                  'Lockstep: after publishing a sample, wait for a command stamped with its stamp '
+                  'on every lockstep input before integrating on.'),
+    ParameterSpec('lockstep_inputs', 'strings', ['torque'],
+                  'The inputs whose commands lockstep waits for.', choices=LOCKSTEP_INPUTS),
+    ParameterSpec('lockstep_timeout', 'double', 1.0,
+                  'Wall-clock s lockstep waits before it goes on with the commands it holds; '
+                  '0 = wait for ever.', bounds=Range(0.0, 3600.0), read_only=False),
+    ParameterSpec('sim_time_limit', 'double', 0.0,
+                  'Pause once simulation time reaches this, s (the last sample at or before it '
+                  'is published); 0 = no limit.', bounds=Range(0.0, 1e9), read_only=False),
     ParameterSpec('inertial_frame_id', 'string', 'world',
                   'frame_id of the inertial frame (torque commands in it are accepted).',
                   check=_frame),

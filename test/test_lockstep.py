@@ -1,0 +1,312 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+attitude_node in lockstep: every sample answered, commands held over exactly [t_k, t_{k+1}).
+
+The truth is the pure simulator fed the same commands at the same samples (and, closed loop,
+the ROS-free control law): in lockstep the node's trajectory must equal it to the bit.
+"""
+
+import time
+
+from attitude_sim.core.control import SlewController
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.attitude_node import AttitudeNode
+from attitude_sim.nodes.slew_controller import SlewControllerNode, target_from
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import pytest
+import rclpy
+from rclpy.parameter import Parameter
+from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ros_context, spin_until,
+                         stamp_ns, start_executable, stop)
+from std_srvs.srv import SetBool, Trigger
+
+MOMENTS = [0.185, 0.144, 0.061]
+RATES = [0.02, -0.015, 0.03]
+TARGET_321 = [0.5, -0.3, 1.0]  # roll, pitch, yaw, rad
+GAINS = {'natural_frequency': 0.3, 'damping_ratio': 1.0, 'max_torque': 0.002}
+STEP_NS = 1_000_000
+
+
+def plant_settings(publish_rate, **extra):
+    settings = {'inertia': MOMENTS, 'initial_body_rates': RATES, 'integration_step': 0.001,
+                'publish_rate': publish_rate, 'lockstep': True, 'real_time_factor': 0.0,
+                'publish_clock': True}
+    settings.update(extra)
+    return settings
+
+
+def overrides(settings):
+    return [Parameter(name, value=value) for name, value in settings.items()]
+
+
+def pure_simulator(publish_rate):
+    return AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0.0, 0.0, 0.0, 1.0),
+        initial_body_rates=tuple(RATES), integration_step_ns=STEP_NS, integrator='rk4',
+        publish_rate=publish_rate))
+
+
+def closed_loop_truth(publish_rate, samples):
+    """Return the states of the pure closed loop: the law's torque at t_k held to t_{k+1}."""
+    simulator = pure_simulator(publish_rate)
+    target = target_from({'target_quaternion': None, 'target_euler_321': TARGET_321})
+    law = SlewController(MOMENTS, target, GAINS['natural_frequency'], GAINS['damping_ratio'],
+                         GAINS['max_torque'])
+    states = simulator.advance(0)
+    while len(states) < samples:
+        state = states[-1]
+        simulator.set_torque_command(law.torque(state.quaternion, state.body_rates))
+        states.append(simulator.advance_to_next_sample())
+    return states
+
+
+def quaternion(message):
+    q = message.quaternion
+    return (q.x, q.y, q.z, q.w)
+
+
+def vector(message):
+    return (message.vector.x, message.vector.y, message.vector.z)
+
+
+def diagnostics_values(message):
+    return {kv.key: kv.value for kv in message.status[0].values}
+
+
+@pytest.mark.parametrize('publish_rate', [50.0, 333.0, 1000.0])
+def test_an_in_process_controller_answers_every_sample_and_the_loop_is_the_pure_one(
+        publish_rate):
+    samples = 120
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            publish_rate, sim_time_limit=(samples - 1) / publish_rate, start_paused=True)))
+        controller = SlewControllerNode(context=context, parameter_overrides=overrides(
+            {'inertia': MOMENTS, 'target_euler_321': TARGET_321, **GAINS}))
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped,
+                                'attitude/body_rates': Vector3Stamped,
+                                'torque': Vector3Stamped})
+        for node in (plant, controller, probe):
+            executor.add_node(node)
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        readers = [*probe.subscriptions, *controller.subscriptions]
+        spin_until(executor, lambda: pause.service_is_ready() and all(
+            s.get_publisher_count() > 0 for s in readers), DEADLINE_S, 'matched')
+        future = pause.call_async(SetBool.Request(data=False))
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= samples, DEADLINE_S,
+                   f'{samples} samples')
+        spin_until(executor, lambda: got.count('torque') >= samples, DEADLINE_S, 'answers')
+        assert future.done()
+    truth = closed_loop_truth(publish_rate, samples)
+    stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
+    assert stamps == [state.time_ns for state in truth]  # none lost, none repeated
+    assert [stamp_ns(m) for m in got.messages['torque']] == stamps  # every sample answered
+    assert [quaternion(m) for m in got.messages['attitude/quaternion']] == \
+        [state.quaternion for state in truth]
+    assert [vector(m) for m in got.messages['attitude/body_rates']] == \
+        [state.body_rates for state in truth]
+
+
+class HandController:
+    """Answers the plant's samples with scripted commands: ``script(k, stamp_ns) -> [...]``."""
+
+    def __init__(self, context, script):
+        self.node = rclpy.create_node('hand_controller', context=context)
+        self.script = script
+        self.publisher = self.node.create_publisher(Vector3Stamped, 'torque', 10)
+        self.samples = []
+        self.node.create_subscription(QuaternionStamped, 'attitude/quaternion', self._on_sample,
+                                      1000)
+
+    def _on_sample(self, message):
+        k = len(self.samples)
+        self.samples.append(message)
+        for stamp, torque in self.script(k, stamp_ns(message)):
+            command = Vector3Stamped()
+            command.header.stamp.sec, command.header.stamp.nanosec = divmod(stamp, 10**9)
+            command.vector.x, command.vector.y, command.vector.z = torque
+            self.publisher.publish(command)
+
+
+def test_stale_future_and_duplicate_commands_and_the_last_current_one_wins():
+    # The plant moves on as soon as every lockstep input has answered; answers arriving while
+    # it still waits replace each other. Here it is paused and stepped once all four answers
+    # of a sample are in, so both current ones count and the second must win.
+    period = 10_000_000  # 100 Hz
+
+    def script(k, stamp):
+        good = (0.001 * (k % 3), -0.0005, 0.0002 * k)
+        return [(stamp - period, (1.0, 1.0, 1.0)) if k else (stamp + 5 * period, (1, 1, 1)),
+                (stamp + period, (-1.0, 0.0, 0.0)),     # future: ignored
+                (stamp, (0.5, 0.5, 0.5)),               # current, then replaced:
+                (stamp, good)]                          # the last current one wins
+
+    samples = 101  # to t = 1 s, where the second diagnostics message has the counts
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            100.0, start_paused=True, lockstep_timeout=0.0)))
+        hand = HandController(context, script)
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped, 'torque': Vector3Stamped,
+                                '/diagnostics': DiagnosticArray})
+        for node in (plant, hand.node, probe):
+            executor.add_node(node)
+        step = probe.create_client(Trigger, '/attitude_dynamics/step')
+        spin_until(executor, lambda: step.service_is_ready() and all(
+            s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
+            and hand.publisher.get_subscription_count() > 1, DEADLINE_S, 'matched')
+        for k in range(samples):
+            future = step.call_async(Trigger.Request())
+            spin_until(executor, lambda: future.done() and got.count('torque') >= 4 * (k + 1),
+                       DEADLINE_S, f'sample {k} and its four answers')
+        spin_until(executor, lambda: got.count('/diagnostics') >= 2, DEADLINE_S, 'diagnostics')
+    simulator = pure_simulator(100.0)
+    truth = simulator.advance(0)
+    for k in range(samples - 1):
+        simulator.set_torque_command(script(k, truth[-1].time_ns)[-1][1])
+        truth.append(simulator.advance_to_next_sample())
+    assert [quaternion(m) for m in got.messages['attitude/quaternion']] == \
+        [state.quaternion for state in truth]
+    values = diagnostics_values(got.messages['/diagnostics'][-1])
+    answered = samples - 1  # one of each kind per answer (two futures for the first)
+    assert int(values['lockstep_commands_stale']) == answered - 1
+    assert int(values['lockstep_commands_future']) == answered + 1
+    assert int(values['lockstep_commands_duplicate']) == answered
+    assert int(values['lockstep_timeouts']) == 0
+
+
+def test_step_time_limit_pause_and_reset_in_lockstep():
+    def script(k, stamp):
+        return [(stamp, (0.0, 0.001, 0.0))]
+
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            100.0, start_paused=True, lockstep_timeout=0.0)))
+        hand = HandController(context, script)
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped})
+        for node in (plant, hand.node, probe):
+            executor.add_node(node)
+        step = probe.create_client(Trigger, '/attitude_dynamics/step')
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        reset = probe.create_client(Trigger, '/attitude_dynamics/reset')
+        spin_until(executor, lambda: step.service_is_ready() and pause.service_is_ready() and
+                   hand.publisher.get_subscription_count() > 0 and
+                   all(s.get_publisher_count() > 0 for s in probe.subscriptions), DEADLINE_S,
+                   'matched')
+
+        def call(client, request):
+            future = client.call_async(request)
+            spin_until(executor, future.done, DEADLINE_S, 'the answer')
+            return future.result()
+
+        # Three steps: t = 0 (nothing integrated yet), then one sample each.
+        for k in range(3):
+            answer = call(step, Trigger.Request())
+            assert answer.success and got.count('attitude/quaternion') == k + 1, answer
+        assert [stamp_ns(m) for m in got.messages['attitude/quaternion']] == \
+            [0, 10_000_000, 20_000_000]
+        # Paused means paused: nothing more arrives without a step.
+        executor.spin_once(timeout_sec=0.2)
+        assert got.count('attitude/quaternion') == 3
+        # Run until 0.055 s: samples up to 0.05 s, then the plant pauses itself.
+        plant.set_parameters([Parameter('sim_time_limit', value=0.055)])
+        assert call(pause, SetBool.Request(data=False)).success
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= 6, DEADLINE_S, '0.05 s')
+        executor.spin_once(timeout_sec=0.2)
+        assert [stamp_ns(m) for m in got.messages['attitude/quaternion']][-1] == 50_000_000
+        assert call(pause, SetBool.Request(data=True)).message == 'paused'
+        # Reset: t = 0 again, and the plant waits for a command stamped 0 before going on.
+        hand.samples.clear()
+        assert call(reset, Trigger.Request()).success
+        assert call(step, Trigger.Request()).success
+        assert call(step, Trigger.Request()).success
+        stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
+        assert stamps[-2:] == [0, 10_000_000]
+        # Stepping a running plant is refused.
+        plant.set_parameters([Parameter('sim_time_limit', value=0.0)])
+        call(pause, SetBool.Request(data=False))
+        assert not call(step, Trigger.Request()).success
+
+
+def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_it_returns():
+    quiet = range(10, 20)  # the samples it does not answer
+
+    def script(k, stamp):
+        return [] if k in quiet else [(stamp, (0.0, 0.0, 0.0005))]
+
+    samples = 101  # to t = 1 s, where the second diagnostics message has the counts
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            100.0, lockstep_timeout=0.2, sim_time_limit=1.0, start_paused=True)))
+        hand = HandController(context, script)
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped,
+                                '/diagnostics': DiagnosticArray})
+        for node in (plant, hand.node, probe):
+            executor.add_node(node)
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        spin_until(executor, lambda: pause.service_is_ready() and all(
+            s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
+            and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
+        pause.call_async(SetBool.Request(data=False))
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= samples and
+                   got.count('/diagnostics') >= 2, DEADLINE_S,
+                   'samples through the quiet stretch')
+    # The plant went on with the command it held through the quiet samples.
+    simulator = pure_simulator(100.0)
+    truth = simulator.advance(0)
+    for k in range(samples - 1):
+        if k not in quiet:
+            simulator.set_torque_command((0.0, 0.0, 0.0005))
+        truth.append(simulator.advance_to_next_sample())
+    assert [quaternion(m) for m in got.messages['attitude/quaternion'][:samples]] == \
+        [state.quaternion for state in truth]
+    # One timeout per quiet sample; a loaded machine may add one where an answer took 0.2 s
+    # (the commands are constant, so the trajectory is the same either way).
+    timeouts = int(diagnostics_values(got.messages['/diagnostics'][-1])['lockstep_timeouts'])
+    assert len(quiet) <= timeouts <= len(quiet) + 3
+
+
+def test_installed_plant_and_controller_close_the_loop_in_lockstep():
+    # In a namespace of their own: endpoints of the in-process nodes of earlier tests may
+    # linger in this process's view of the graph and would make the counts below lie.
+    samples, rate, ns = 200, 50.0, '/lockstep_loop'
+    plant = start_executable('attitude_node', '-r', f'__ns:={ns}', *(
+        arg for name, value in plant_settings(
+            rate, sim_time_limit=(samples - 1) / rate, start_paused=True).items()
+        for arg in ('-p', f'{name}:={value}')))
+    controller = start_executable(
+        'slew_controller', '-r', f'__ns:={ns}', '-p', f'inertia:={MOMENTS}',
+        '-p', f'target_euler_321:={TARGET_321}', '-p', 'use_sim_time:=true',
+        *(a for k, v in GAINS.items() for a in ('-p', f'{k}:={v}')))
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {f'{ns}/attitude/quaternion': QuaternionStamped,
+                                    f'{ns}/torque': Vector3Stamped})
+            pause = probe.create_client(SetBool, f'{ns}/attitude_dynamics/pause')
+            spin_until(executor, lambda: pause.service_is_ready() and
+                       probe.count_subscribers(f'{ns}/attitude/quaternion') >= 2 and
+                       probe.count_subscribers(f'{ns}/torque') >= 2 and
+                       all(s.get_publisher_count() > 0 for s in probe.subscriptions),
+                       DEADLINE_S, 'plant and controller')
+            # The plant's and controller's own sides of those matches complete in the same
+            # discovery exchange, not observable from here: a margin.
+            time.sleep(0.5)
+            pause.call_async(SetBool.Request(data=False))
+            spin_until(executor, lambda: got.count(f'{ns}/attitude/quaternion') >= samples and
+                       got.count(f'{ns}/torque') >= samples, DEADLINE_S,
+                       f'{samples} answered samples')
+    finally:
+        results = [stop(process) for process in (plant, controller)]
+    for returncode, _, err in results:
+        assert_clean_exit(returncode, err)
+    truth = closed_loop_truth(rate, samples)
+    assert [stamp_ns(m) for m in got.messages[f'{ns}/torque']] == [s.time_ns for s in truth]
+    assert [quaternion(m) for m in got.messages[f'{ns}/attitude/quaternion']] == \
+        [state.quaternion for state in truth]
