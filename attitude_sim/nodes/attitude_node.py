@@ -145,7 +145,7 @@ class AttitudeNode(Node):
         self._wake()
 
     def _set_timeout_timer(self, timeout_s):
-        """Make the lockstep wait's timer: its timeout, or the repeat period if it waits for ever."""
+        """Make the lockstep timer: its timeout, or the repeat period if it waits for ever."""
         if self._timeout_timer is not None:
             self.destroy_timer(self._timeout_timer)
         self._timeout_timer = self.create_timer(timeout_s or LOCKSTEP_REPEAT_PERIOD_S,
