@@ -7,10 +7,11 @@ Run from the repository root: ``.venv/bin/python -m bench.bench_dynamics`` (``--
 skips the Basilisk runs, ``--quick`` trims the step lists, ``--install-only`` just prepares
 Basilisk). Printed tables, all baselines in the same run:
 
-1. Hot path: one RK4 step on floats, written out by the table engine, against the same
-   tableau run by a loop over its coefficients (float derivative) and by numpy arrays.
+1. Hot path: one RK4 step of the attitude model, its stage combination written out from the
+   table (what the simulator runs), against a generic routine that loops over the same table
+   (the same derivative, the same result to 1e-15): does the written-out combination pay?
 2. Cost of every method: derivative evaluations and microseconds per step (body / inertial
-   torque, diagonal / full tensor), code generation time.
+   torque, diagonal / full tensor), time to write and compile the stage combination.
 3. Per problem, for each method and a few steps: max attitude and rate errors against the
    reference over the run (sampled every 10 s), invariant drift, microseconds per step,
    simulated seconds per wall second; the same for ``solve_ivp`` and Basilisk. Problems:
@@ -19,16 +20,17 @@ Basilisk). Printed tables, all baselines in the same run:
    truth); a full tensor with a constant body torque and a piecewise-constant body torque
    (truth: DOP853 at rtol 2.3e-14, restarted at every torque switch; its agreement with an
    independent fine integration is printed as the reference floor).
-4. Verdicts: our RK4 cost per step against Basilisk's RK4, and the least wall time at which
-   each side holds the torque-free case to 1e-11 rad over 600 s (target: ours 5x less).
+4. Verdicts: our RK4 cost per step against Basilisk's RK4 (target: at most half), and the least
+   wall time at which each side holds the torque-free case to 1e-11 rad over 600 s (target:
+   ours 5x less).
 
 Basilisk (``bsk``, pinned in ``bench/requirements-bench.txt``) is installed on first use with
 ``pip install --target bench/.site -r bench/requirements-bench.txt`` by the interpreter running
 this script (git-ignored; the runtime venv is never touched: ``--target`` writes only there)
 and runs in a subprocess (``bench/basilisk_baseline.py``) with ``PYTHONPATH=bench/.site``. bsk
 2.12.1 brings its own numpy 2.4 (the same as ours), so no separate venv is needed. Wall times
-are the best of a few repeats; set-up (Basilisk's model construction, our code generation) is
-excluded and reported separately where it matters.
+are the best of a few repeats; set-up (Basilisk's model construction, our stage-combination
+compilation) is excluded and reported separately where it matters.
 """
 
 import argparse
@@ -41,10 +43,10 @@ import sys
 import time
 
 from attitude_sim.core.analytic import asymmetric_solution
-from attitude_sim.core.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
-                                        state_derivative)
+from attitude_sim.core.dynamics import AttitudeModel, Inertia, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations import quaternion_angle_between, quaternion_to_rotation_matrix
+from attitude_sim.core.torques import InertialTorque
 from bench.common import microseconds_per_call, print_table
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -58,6 +60,7 @@ DURATION = 600.0
 SAMPLE = 10.0
 ACCURACY_TARGET = 1e-11  # rad over 600 s, torque-free case
 SPEED_TARGET = 5.0       # ours at least this many times less wall time than Basilisk's best
+STEP_TARGET = 0.5        # our RK4 step at most this fraction of Basilisk's
 Q0 = tuple(float(v) for v in np.array([0.1, -0.3, 0.2, 0.9]) / math.sqrt(0.95))
 ZERO = (0.0, 0.0, 0.0)
 REFERENCE_RTOL = 2.3e-14  # scipy's floor is 100 eps
@@ -65,8 +68,8 @@ REFERENCE_RTOL = 2.3e-14  # scipy's floor is 100 eps
 OUR_STEPS = {
     'rk4': (0.001, 0.01, 0.02, 0.05),
     'cf4': (0.001, 0.01, 0.02, 0.05),
-    'rk8': (0.05, 0.1, 0.25, 0.5, 1.0),
-    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5),
+    'rk8': (0.05, 0.1, 0.25, 0.5, 0.75, 1.0),
+    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5, 2.75, 3.0),
 }
 QUICK_STEPS = {'rk4': (0.01, 0.02), 'cf4': (0.01,), 'rk8': (0.5,), 'gbs14': (2.5,)}
 BASILISK_CONFIGS = [
@@ -80,6 +83,12 @@ SCIPY_CONFIGS = [('DOP853', 1e-10), ('DOP853', 1e-12), ('DOP853', 1e-13), ('RK45
 
 
 # -- problems -----------------------------------------------------------------------------------
+
+def body_derivative(inertia, torque):
+    """``f(t, y)`` for solve_ivp: the attitude model's derivative with a held body torque."""
+    model, inputs = AttitudeModel(inertia), Inputs(torque)
+    return lambda t, y: model.derivative(t, tuple(y), inputs)
+
 
 class Problem:
     """One benchmark case: body, initial state, body-torque schedule and reference solution."""
@@ -110,8 +119,8 @@ class Problem:
         for k in range(len(self.times) - 1):
             a, b = self.times[k], self.times[k + 1]
             torque = self.torque_at(a)
-            solution = solve_ivp(lambda t, y: state_derivative(t, y, torque, self.inertia),
-                                 (a, b), state, method='DOP853', rtol=rtol, atol=1e-15)
+            solution = solve_ivp(body_derivative(self.inertia, torque), (a, b), state,
+                                 method='DOP853', rtol=rtol, atol=1e-15)
             state = solution.y[:, -1]
             states.append(state)
         return np.array(states)
@@ -163,9 +172,9 @@ def error_of(problem, states, reference=None):
     attitude = float(np.max(quaternion_angle_between(states[:, :4], reference[:, :4])))
     rates = float(np.max(np.abs(states[:, 4:] - reference[:, 4:])))
     if problem.torques == [(0.0, ZERO)]:
-        energy = kinetic_energy(states[:, 4:], problem.inertia)
-        momentum = np.linalg.norm(
-            angular_momentum_inertial(states[:, :4], states[:, 4:], problem.inertia), axis=1)
+        model = AttitudeModel(problem.inertia)
+        energy = model.kinetic_energy(states)
+        momentum = np.linalg.norm(model.angular_momentum_inertial(states), axis=1)
         drift = (float(np.max(np.abs(energy / energy[0] - 1))),
                  float(np.max(np.abs(momentum / momentum[0] - 1))))
     else:
@@ -175,10 +184,10 @@ def error_of(problem, states, reference=None):
 
 def run_ours(problem, name, dt, repeats=3):
     """Integrate ``problem`` with our method; best wall time of ``repeats`` (loop only)."""
-    stepper = make_stepper(name, problem.inertia)
+    stepper = make_stepper(name, AttitudeModel(problem.inertia))
     per_sample = int(round(SAMPLE / dt))
     assert abs(per_sample * dt - SAMPLE) < 1e-12
-    torques = [problem.torque_at(t) for t in problem.times[:-1]]
+    held = [Inputs(problem.torque_at(t)) for t in problem.times[:-1]]
     best = math.inf
     for _ in range(repeats):
         step = stepper.step
@@ -186,13 +195,15 @@ def run_ours(problem, name, dt, repeats=3):
         states = [state]
         norm_error = 0.0
         start = time.perf_counter()
-        for torque in torques:
+        for index, inputs in enumerate(held):
+            t = index * SAMPLE
             for _ in range(per_sample):
-                state = step(state, dt, torque)
+                state = step(t, state, dt, inputs)
+                t += dt
             states.append(state)
             norm_error = max(norm_error, stepper.norm_error)
         best = min(best, time.perf_counter() - start)
-    return {'states': np.array(states), 'wall': best, 'steps': per_sample * len(torques),
+    return {'states': np.array(states), 'wall': best, 'steps': per_sample * len(held),
             'norm_error': norm_error}
 
 
@@ -206,7 +217,7 @@ def run_scipy(problem, method, rtol):
         start = time.perf_counter()
         for k in range(len(problem.times) - 1):
             torque = problem.torque_at(problem.times[k])
-            solution = solve_ivp(lambda t, y: state_derivative(t, y, torque, problem.inertia),
+            solution = solve_ivp(body_derivative(problem.inertia, torque),
                                  (problem.times[k], problem.times[k + 1]), state, method=method,
                                  rtol=rtol, atol=rtol * 1e-3)
             state = solution.y[:, -1]
@@ -263,70 +274,54 @@ def fmt(value, spec='%.1e'):
     return '—' if value is None else spec % value
 
 
-def hot_path_table():
-    """Return the rows comparing the generated RK4 step with two table-driven alternatives."""
-    inertia = Inertia.from_values([4.0, 7.0, 9.0])
-    i1, i2, i3 = 4.0, 7.0, 9.0
-    gyro = ((i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3)
-    a, b, _ = INTEGRATORS['rk4'].butcher_tableau()
+def table_loop_step(model, method):
+    """
+    Return a generic RK step: a loop over ``method``'s tableau, zip-comprehension stages.
 
-    def derivative(y, m):
-        x, yy, z, w, p, q, r = y
-        hx, hy, hz = 0.5 * p, 0.5 * q, 0.5 * r
-        return (w * hx + yy * hz - z * hy, w * hy + z * hx - x * hz, w * hz + x * hy - yy * hx,
-                -(x * hx + yy * hy + z * hz), m[0] + gyro[0] * q * r, m[1] + gyro[1] * r * p,
-                m[2] + gyro[2] * p * q)
+    The baseline the written-out stage combination has to beat: the same derivative, the same
+    table, the same renormalisation after the step (the model's manifold).
+    """
+    a, b, c = method.butcher_tableau()
+    derivative, project = model.derivative, model.manifold.project
 
-    def loop_step(y, dt, torque):
-        m = (torque[0] / i1, torque[1] / i2, torque[2] / i3)
+    def step(t, state, dt, inputs):
         slopes = []
-        for i, row in enumerate(a):
-            stage = list(y)
-            for j in range(i):
-                if row[j]:
-                    stage = [u + dt * row[j] * k for u, k in zip(stage, slopes[j])]
-            slopes.append(derivative(stage, m))
-        out = list(y)
+        for row, fraction in zip(a, c):
+            stage = state
+            for coefficient, slope in zip(row, slopes):
+                if coefficient:
+                    scaled = coefficient * dt
+                    stage = tuple([u + scaled * k for u, k in zip(stage, slope)])
+            slopes.append(derivative(t + fraction * dt, stage, inputs))
+        result = state
         for weight, slope in zip(b, slopes):
-            out = [u + dt * weight * k for u, k in zip(out, slope)]
-        n = 1.0 / math.sqrt(out[0] ** 2 + out[1] ** 2 + out[2] ** 2 + out[3] ** 2)
-        return (out[0] * n, out[1] * n, out[2] * n, out[3] * n, out[4], out[5], out[6])
+            if weight:
+                scaled = weight * dt
+                result = tuple([u + scaled * k for u, k in zip(result, slope)])
+        return project(result)[0]
 
-    a_array, b_array = np.array(a), np.array(b)
-    gyro_array = np.array(gyro)
-    moments = np.array([i1, i2, i3])
+    return step
 
-    def numpy_derivative(y, m):
-        x, yy, z, w, p, q, r = y
-        dq = 0.5 * np.array([w * p + yy * r - z * q, w * q + z * p - x * r,
-                             w * r + x * q - yy * p, -(x * p + yy * q + z * r)])
-        return np.concatenate([dq, m + gyro_array * np.array([q * r, r * p, p * q])])
 
-    def numpy_step(y, dt, torque):
-        y = np.asarray(y)
-        m = np.asarray(torque) / moments
-        slopes = np.empty((4, 7))
-        for i in range(4):
-            slopes[i] = numpy_derivative(y + dt * (a_array[i, :i] @ slopes[:i]), m)
-        out = y + dt * (b_array @ slopes)
-        out[:4] /= np.linalg.norm(out[:4])
-        return out
-
-    generated = make_stepper('rk4', inertia).step
+def hot_path_table():
+    """Return the rows comparing the written-out RK4 stage combination with a table loop."""
+    turn = quaternion_to_rotation_matrix(np.array([0.2, 0.4, -0.3, 0.8]) / math.sqrt(0.93))
     state = Q0 + (0.3, 0.1, 0.2)
-    torque = (0.01, -0.02, 0.005)
-    reference = generated(state, 0.01, torque)
+    inputs = Inputs((0.01, -0.02, 0.005))
     rows = []
-    for label, function in (('table engine: generated straight-line floats', generated),
-                            ('loop over the coefficient table, float derivative', loop_step),
-                            ('numpy arrays (7-vectors, 4x7 stage matrix)', numpy_step)):
-        assert np.max(np.abs(np.subtract(function(state, 0.01, torque), reference))) < 1e-15
-        cost = microseconds_per_call(lambda: function(state, 0.01, torque),
-                                     number=2000 if function is not numpy_step else 200)
-        rows.append((label, '%.2f' % cost))
-    rows.append(('dynamics.state_derivative alone (numpy reference model, one state)',
-                 '%.2f' % microseconds_per_call(
-                     lambda: state_derivative(0.0, state, torque, inertia), number=500)))
+    for label, values in (('diag(4, 7, 9)', [4.0, 7.0, 9.0]),
+                          ('full tensor', (turn @ np.diag([4.0, 7.0, 9.0]) @ turn.T).ravel())):
+        model = AttitudeModel(values)
+        written = make_stepper('rk4', model).step
+        loop = table_loop_step(model, INTEGRATORS['rk4'])
+        reference = written(0.0, state, 0.01, inputs)
+        assert np.max(np.abs(np.subtract(loop(0.0, state, 0.01, inputs), reference))) < 1e-15
+        costs = [microseconds_per_call(lambda: function(0.0, state, 0.01, inputs), number=2000)
+                 for function in (written, loop)]
+        derivative = microseconds_per_call(lambda: model.derivative(0.0, state, inputs))
+        rows.append((label, '%.2f' % costs[0], '%.2f' % costs[1], '%.2f' % derivative,
+                     '%.2f' % (costs[0] - 4 * derivative), '%.2f' % (costs[1] - 4 * derivative),
+                     'yes, %.2fx' % (costs[1] / costs[0]) if costs[0] < costs[1] else 'no'))
     return rows
 
 
@@ -340,17 +335,21 @@ def cost_table():
     torque = (0.01, -0.02, 0.005)
     for name, method in INTEGRATORS.items():
         cells = [name, method.order, method.evaluations]
-        generation = None
+        compile_time = 0.0
         for values in forms.values():
-            start = time.perf_counter()
-            stepper = make_stepper(name, values)
-            generation = max(generation or 0.0, time.perf_counter() - start)
-            step = stepper.step
+            model = AttitudeModel(values)
             for inertial in (False, True):
+                start = time.perf_counter()
+                stepper = make_stepper(name, model.with_torques(InertialTorque())
+                                       if inertial else model)
+                compile_time = max(compile_time, time.perf_counter() - start)
+                inputs = Inputs(torque_inertial=torque) if inertial else Inputs(torque)
+                step = stepper.step
                 cells.append('%.2f' % microseconds_per_call(
-                    lambda: step(state, 0.01, torque, inertial), number=1000))
+                    lambda: step(0.0, state, 0.01, inputs), number=1000))
         cells.append('%.3f' % (float(cells[3]) / method.evaluations))
-        cells.append('%.0f' % (generation * 1e3))
+        cells.append('%.3g' % method.stability_limit)
+        cells.append('%.0f' % (compile_time * 1e3))
         rows.append(cells)
     return rows
 
@@ -403,10 +402,14 @@ def main(argv=None):
     print('# attitude_sim dynamics benchmark\n')
     print('Python %s, numpy %s; %d cores'
           % (sys.version.split()[0], np.__version__, os.cpu_count() or 0))
-    print_table(('RK4 step, 7 floats, I = diag(4, 7, 9)', 'µs per step'), hot_path_table(),
-                'Hot path: one table, three engines (same result to 1e-15)')
+    print_table(('RK4 step, 7 floats, body torque', 'µs written-out combination',
+                 'µs table loop', 'µs one derivative', 'µs combination (written)',
+                 'µs combination (loop)', 'written-out pays?'), hot_path_table(),
+                'Hot path: the stage combination written out from the table vs a loop over it '
+                '(same derivative, same result to 1e-15)')
     print_table(('method', 'order', 'evaluations/step', 'µs diag body', 'µs diag inertial',
-                 'µs full body', 'µs full inertial', 'µs per evaluation', 'codegen ms'),
+                 'µs full body', 'µs full inertial', 'µs per evaluation (diag body)',
+                 'stability limit |w| dt', 'first compile ms'),
                 cost_table(), 'Cost per step on the plain-float path (body / inertial torque)')
 
     steps = QUICK_STEPS if args.quick else OUR_STEPS
@@ -447,8 +450,9 @@ def main(argv=None):
         mine = ours_rk4[0]['wall'] / ours_rk4[0]['steps'] * 1e6
         theirs = theirs_rk4[0]['wall'] / theirs_rk4[0]['steps'] * 1e6
         print('- RK4 cost per step (problem 1, dt = 0.01 s, loop with sampling): ours %.2f µs, '
-              'Basilisk %.2f µs -> %s (target: ours <= Basilisk; %.1fx)'
-              % (mine, theirs, 'PASS' if mine <= theirs else 'FAIL', theirs / mine))
+              'Basilisk %.2f µs -> %s (target: ours <= %.1f x Basilisk; ours is %.2f x)'
+              % (mine, theirs, 'PASS' if mine <= STEP_TARGET * theirs else 'FAIL', STEP_TARGET,
+                 mine / theirs))
     for index, (problem, ours, basilisk) in verdict_data.items():
         mine = best_within(problem, [('%s dt=%g' % key, run) for key, run in ours.items()])
         theirs = best_within(problem, [

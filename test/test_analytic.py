@@ -4,8 +4,7 @@
 
 from attitude_sim.core.analytic import (asymmetric_solution, axisymmetric_solution,
                                         intermediate_axis_flip_period)
-from attitude_sim.core.dynamics import (angular_momentum_inertial, Inertia, kinetic_energy,
-                                        state_derivative)
+from attitude_sim.core.dynamics import AttitudeModel, Inertia, Inputs
 from attitude_sim.core.rotations import quaternion_angle_between
 import numpy as np
 import pytest
@@ -22,7 +21,8 @@ def rotated(moments, seed):
 
 def dop853(inertia, q0, omega0, times):
     """Torque-free reference: scipy's adaptive DOP853 at near-machine tolerances."""
-    solution = solve_ivp(lambda t, y: state_derivative(t, y, (0.0, 0.0, 0.0), inertia),
+    model, inputs = AttitudeModel(inertia), Inputs()
+    solution = solve_ivp(lambda t, y: model.derivative(t, tuple(y), inputs),
                          (0.0, times[-1]), np.r_[q0, omega0], method='DOP853', rtol=1e-13,
                          atol=1e-15, t_eval=times)
     assert solution.success
@@ -60,7 +60,8 @@ def test_elliptic_rates_satisfy_eulers_equations(inertia, omega0, regime):
     numeric = (8 * (rates(times + h) - rates(times - h))
                - (rates(times + 2 * h) - rates(times - 2 * h))) / (12 * h)
     states = np.column_stack([np.tile(Q0, (times.size, 1)), rates(times)])
-    exact = state_derivative(0.0, states, (0.0, 0.0, 0.0), inertia)[:, 4:]
+    model, inputs = AttitudeModel(inertia), Inputs()
+    exact = np.array([model.derivative(0.0, tuple(state), inputs) for state in states])[:, 4:]
     np.testing.assert_allclose(numeric, exact, rtol=0, atol=1e-9)
 
 
@@ -70,10 +71,12 @@ def test_elliptic_solution_keeps_invariants_and_initial_state(inertia, omega0, r
     times = np.linspace(-50.0, 650.0, 701)
     rates = solution.body_rates(times)
     attitude = solution.attitude(times)
-    energy = kinetic_energy(rates, inertia)
-    assert np.max(np.abs(energy / kinetic_energy(omega0, inertia) - 1)) < 1e-13
-    momentum = angular_momentum_inertial(attitude, rates, inertia)
-    assert np.max(np.abs(momentum - angular_momentum_inertial(Q0, omega0, inertia))) < 1e-12
+    model = AttitudeModel(inertia)
+    energy = model.kinetic_energy(np.column_stack([attitude, rates]))
+    assert np.max(np.abs(energy / model.kinetic_energy(tuple(Q0) + tuple(omega0)) - 1)) < 1e-13
+    momentum = model.angular_momentum_inertial(np.column_stack([attitude, rates]))
+    initial = model.angular_momentum_inertial(tuple(Q0) + tuple(omega0))
+    assert np.max(np.abs(momentum - initial)) < 1e-12
     np.testing.assert_allclose(solution.body_rates(0.0), omega0, rtol=0, atol=1e-15)
     assert quaternion_angle_between(solution.attitude(0.0), Q0) < 1e-15
     assert solution.body_rates(times).shape == (701, 3)

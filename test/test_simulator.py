@@ -5,7 +5,10 @@
 import math
 
 from attitude_sim.core.dynamics import Inertia
-from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.core.integrators import INTEGRATORS
+from attitude_sim.core.rotations import euler_to_quaternion
+from attitude_sim.core.simulator import (AttitudeSimulator, rate_limits, SimulatorConfig,
+                                         startup_check)
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -61,8 +64,9 @@ def test_constant_body_torque_from_rest_gives_omega_equal_m_t_over_i():
     final = simulator.advance(2 * 10**9)[-1]
     assert final.body_rates[2] == pytest.approx(0.45 * 2.0 / 9.0, rel=1e-14)
     assert final.body_rates[:2] == (0.0, 0.0)
-    # Rotation about z by theta(t) = M t^2 / (2 I): yaw = 0.1 rad.
-    assert final.euler_321[2] == pytest.approx(0.45 * 4.0 / 18.0, rel=1e-12)
+    # Rotation about z by theta(t) = M t^2 / (2 I): yaw = 0.1 rad, named and first (digit order).
+    assert final.euler.yaw == pytest.approx(0.45 * 4.0 / 18.0, rel=1e-12)
+    assert final.euler[0] == final.euler.yaw and final.euler.pitch == final.euler.roll == 0.0
 
 
 def test_torque_timeout_zeroes_an_old_command_from_the_next_step_on():
@@ -162,3 +166,113 @@ def test_torque_free_invariants_hold_in_samples():
     assert np.ptp(energy) / energy[0] < 1e-12
     assert np.max(np.abs(momentum - momentum[0])) / np.linalg.norm(momentum[0]) < 1e-11
     assert max(s.quaternion_norm_error for s in samples) < 1e-15
+
+
+def test_euler_angles_are_named_in_digit_order():
+    # Independent truth: the attitude built from known (yaw, pitch, roll) by the rotations API.
+    angles = (0.7, -0.4, 1.1)
+    q = tuple(float(v) for v in euler_to_quaternion(angles, '321'))
+    euler = make_simulator(initial_quaternion=q).advance(0)[0].euler
+    assert (euler.yaw, euler.pitch, euler.roll) == pytest.approx(angles, abs=1e-15)
+    assert tuple(euler) == pytest.approx(angles, abs=1e-15)
+
+
+# -- halting instead of raising, the accuracy warning, the start-up check -----------------------
+
+DEFAULT_PLANT = (0.185, 0.144, 0.061)
+
+
+def rate_norm(simulator):
+    return math.sqrt(sum(v * v for v in simulator.state[4:7]))
+
+
+def test_inertial_torque_spin_up_halts_at_the_stability_limit_and_keeps_the_last_state():
+    # 1 N m held in the world frame keeps adding inertial momentum: |w| grows until |w| dt
+    # passes rk4's 2.83 (at 10 ms: 283 rad/s). Before that, the accuracy warning comes on.
+    simulator = make_simulator(inertia=Inertia.from_values(DEFAULT_PLANT),
+                               integration_step_ns=10_000_000, publish_rate=10.0)
+    simulator.set_torque_command((1.0, 0.0, 0.0), inertial=True)
+    warned_at = None
+    while not simulator.halted and simulator.time_ns < 200 * 10**9:
+        samples = simulator.advance(simulator.time_ns + 10**9)
+        if warned_at is None and any(s.accuracy_exceeded for s in samples):
+            warned_at = simulator.time_ns
+    assert simulator.halted
+    limit = rate_limits('rk4', 10_000_000)
+    assert limit.stable == pytest.approx(INTEGRATORS['rk4'].stability_limit / 0.01)
+    assert limit.accurate < rate_norm(simulator) <= limit.stable
+    assert all(math.isfinite(v) for v in simulator.state)
+    assert warned_at is not None and warned_at < simulator.time_ns
+    reason = simulator.halt_reason
+    assert 'stability limit' in reason and 'rk4' in reason and 'kept' in reason
+    assert simulator.accuracy_warning is not None
+    # Halted: nothing moves, no samples, no exception.
+    halted_at, state = simulator.time_ns, simulator.state
+    assert simulator.advance(halted_at + 10**9) == []
+    assert simulator.advance_to_next_sample() is None
+    assert (simulator.time_ns, simulator.state) == (halted_at, state)
+    simulator.reset()
+    assert not simulator.halted and simulator.halt_reason is None
+    assert simulator.accuracy_warning is None
+    assert [s.time_ns for s in simulator.advance(10**9)][-1] == 10**9
+
+
+@pytest.mark.parametrize('torque, inertial', [((1e3, 0.0, 0.0), True), ((0.0, 0.0, 1e60), False)])
+def test_huge_torques_halt_instead_of_raising(torque, inertial):
+    simulator = make_simulator(inertia=Inertia.from_values(DEFAULT_PLANT))
+    simulator.set_torque_command(torque, inertial=inertial)
+    samples = simulator.advance(3 * 10**9)
+    assert simulator.halted
+    assert all(math.isfinite(v) for v in simulator.state)
+    assert rate_norm(simulator) <= simulator.rate_limits.stable
+    assert all(s.time_ns <= simulator.time_ns for s in samples)
+    assert simulator.time_ns < 3 * 10**9
+
+
+def test_a_step_that_gives_non_finite_values_is_refused():
+    # 1e300 N m about z: one step takes w_z past the largest float.
+    simulator = make_simulator()
+    simulator.set_torque_command((0.0, 0.0, 1e300))
+    simulator.advance(10**9)
+    assert simulator.halted and simulator.time_ns == 0
+    assert simulator.state == (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+    assert 'non-finite' in simulator.halt_reason
+
+
+def config_with(**overrides):
+    settings = {'inertia': Inertia.from_values(MOMENTS), 'initial_quaternion': (0, 0, 0, 1),
+                'initial_body_rates': (0.0, 0.0, 0.0), 'integration_step_ns': 1_000_000,
+                'integrator': 'rk4', 'publish_rate': 100.0}
+    settings.update(overrides)
+    return SimulatorConfig(**settings)
+
+
+def test_initial_rates_beyond_the_stability_limit_halt_at_start_and_are_refused():
+    config = config_with(inertia=Inertia.from_values(DEFAULT_PLANT),
+                         initial_body_rates=(3000.0, 2000.0, 1000.0))
+    simulator = AttitudeSimulator(config)
+    assert simulator.halted and simulator.advance(10**9) == []
+    assert 'initial state' in simulator.halt_reason
+    simulator.reset()
+    assert simulator.halted
+    error, warning = startup_check(config)
+    assert warning is None
+    assert '3741.66 rad/s' in error and 'rk4' in error and 'integration_step' in error
+    # A step ten times shorter integrates the same rates stably, if not to the promise.
+    error, warning = startup_check(config_with(initial_body_rates=(3000.0, 2000.0, 1000.0),
+                                               integration_step_ns=100_000))
+    assert error is None and '3741.66 rad/s' in warning
+
+
+def test_startup_check_and_accuracy_warning_follow_the_documented_rates():
+    limits = rate_limits('rk4', 1_000_000)
+    assert 3.5 < limits.accurate < 4.5 and limits.stable == pytest.approx(2828.4, abs=1.0)
+    fast = config_with(initial_body_rates=(5.0, 0.0, 0.0))
+    error, warning = startup_check(fast)
+    assert error is None and '5 rad/s' in warning
+    simulator = AttitudeSimulator(fast)
+    assert simulator.accuracy_warning is not None and simulator.advance(0)[0].accuracy_exceeded
+    slow = config_with(initial_body_rates=(3.0, 0.0, 0.0))
+    assert startup_check(slow) == (None, None)
+    simulator = AttitudeSimulator(slow)
+    assert simulator.accuracy_warning is None and not simulator.advance(0)[0].accuracy_exceeded

@@ -1,27 +1,47 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Rigid-body attitude dynamics: the inertia tensor, the state derivative and its invariants.
+Rigid-body attitude dynamics: the inertia tensor, the equations of motion and their invariants.
 
-Conventions (those of ``docs/interface.md``)
----------------------------------------
-- State vector ``x = (qx, qy, qz, qw, wx, wy, wz)``, shape ``(7,)`` (or ``(..., 7)`` for a batch):
-  ``q`` is the body frame's orientation in the inertial frame, ROS order ``(x, y, z, w)``,
-  Hamilton product, so that ``v_I = R(q) v_B``; ``w`` (omega) is the angular velocity of the body
-  relative to the inertial frame, in body axes, rad/s.
+Conventions
+-----------
+- State ``x = (qx, qy, qz, qw, wx, wy, wz, s...)``, a tuple of Python floats: ``q`` is the body
+  frame's orientation in the inertial frame, ROS order ``(x, y, z, w)``, Hamilton product, so
+  that ``v_I = R(q) v_B``; ``w`` (omega) is the angular velocity of the body relative to the
+  inertial frame, in body axes, rad/s; ``s`` are the states of the internal-momentum effectors,
+  in the order the model lists them (see :class:`AttitudeModel`).
 - Kinematics: ``dq/dt = 1/2 q ⊗ (w, 0)`` (body rates act on the right).
-- Euler's equations with the full symmetric tensor, body axes: ``I dw/dt = M - w × (I w)``,
-  ``M`` the external torque in body axes, N m.
-- Invariants of torque-free motion: kinetic energy ``T = 1/2 w·I w`` (J) and inertial angular
-  momentum ``H_I = R(q) I w`` (N m s).
-- Inertia in kg m^2, about the centre of mass, in body axes.
+- Euler's equations with the full symmetric tensor, body axes::
 
-The numpy functions here are the reference model (batch friendly); the integrators' hot path in
-:mod:`attitude_sim.core.integrators` evaluates the same equations on plain floats.
+      (I - sum_e L_e) dw/dt = M - w × H - sum_e tau_e,     H = I w + sum_e h_e
 
+  ``I`` (kg m^2, about the centre of mass, body axes) is the whole spacecraft's inertia with
+  every effector locked to the body; effector ``e`` adds ``h_e``, its angular momentum relative
+  to the body (N m s), ``L_e``, the part of ``I`` that can turn relative to the body (for
+  reaction wheels ``sum J g g^T``), and ``tau_e``, the torque the body applies to it (the body
+  feels ``-tau_e``). Without effectors: ``I dw/dt = M - w × (I w)``.
+- ``M`` (N m, body axes) is the commanded body torque plus the sum of the model's torque terms,
+  each evaluated at the stage's time, attitude and rates.
+- Invariants of torque-free motion: kinetic energy ``T = 1/2 w·I w + sum_e T_e`` (J) and
+  inertial angular momentum ``H_I = R(q) H`` (N m s).
+
+The model
+---------
+:class:`AttitudeModel` is the one derivative ``f(t, x, inputs)``; the integrators of
+:mod:`attitude_sim.core.integrators` only combine its evaluations. It is composed of
+
+- *torque terms*: objects with ``torque(t, state, inputs) -> (mx, my, mz)``, body axes, N m
+  (:mod:`attitude_sim.core.torques`: the inertial-frame torque command, ...), summed;
+- *effectors*: objects with internal momentum and states of their own (``size``,
+  ``free_inertia``, ``exchange``, ``rates``, ``momentum``, ``energy``; see
+  :class:`AttitudeModel`).
+
+A new physical effect is one such object, tested on its own, passed to the model.
 """
 
-from attitude_sim.core.rotations import quaternion_rotate_vector
+from attitude_sim.core.integrators import UnitQuaternionBlock
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.quaternion import _rotate_kernel, multiply_kernel
 import numpy as np
 
 #: Largest accepted ``max|I - I^T|``, relative to ``max|I|``. Tensors typed from a CAD report
@@ -66,16 +86,13 @@ class Inertia:
     body_to_principal : ndarray, shape (3, 3)
         ``A = principal_axes.T``: maps body-axis components to principal-axis components,
         ``v_P = A v_B``, and ``A I A^T = diag(principal_moments)``.
-    is_diagonal : bool
-        True when every off-diagonal element is exactly zero (principal axes = body axes, up to
-        ordering): then Euler's equations are evaluated in their principal-axis form.
 
     """
 
     __slots__ = ('tensor', 'inverse', 'principal_moments', 'principal_axes',
-                 'body_to_principal', 'is_diagonal')
+                 'body_to_principal')
 
-    def __init__(self, tensor, inverse, moments, axes, is_diagonal):
+    def __init__(self, tensor, inverse, moments, axes):
         """Store already validated arrays; use :meth:`from_values` instead."""
         setter = super().__setattr__
         setter('tensor', _read_only(tensor))
@@ -83,7 +100,6 @@ class Inertia:
         setter('principal_moments', _read_only(moments))
         setter('principal_axes', _read_only(axes))
         setter('body_to_principal', _read_only(np.transpose(axes)))
-        setter('is_diagonal', bool(is_diagonal))
 
     def __setattr__(self, name, value):
         """Refuse every assignment: an Inertia is immutable."""
@@ -167,7 +183,7 @@ class Inertia:
             axis = vectors[:, k]
             axes[:, k] = axis if axis[np.argmax(np.abs(axis))] > 0.0 else 0.0 - axis
         axes[:, 2] = np.cross(axes[:, 0], axes[:, 1])
-        return cls(tensor, np.linalg.inv(tensor), moments, axes, False)
+        return cls(tensor, np.linalg.inv(tensor), moments, axes)
 
     @classmethod
     def _from_diagonal(cls, diagonal, labels):
@@ -182,7 +198,7 @@ class Inertia:
         axes = np.eye(3)[:, order]
         if np.linalg.det(axes) < 0.0:
             axes[:, 2] = 0.0 - axes[:, 2]  # 0.0 - x, not -x: no negative zeros in the matrix
-        return cls(np.diag(diagonal), np.diag(1.0 / diagonal), diagonal[order], axes, True)
+        return cls(np.diag(diagonal), np.diag(1.0 / diagonal), diagonal[order], axes)
 
     def __reduce__(self):
         """Pickle as the constructor call on the tensor (slots with a frozen setattr)."""
@@ -208,139 +224,231 @@ def _as_inertia(inertia):
     return inertia if isinstance(inertia, Inertia) else Inertia.from_values(inertia)
 
 
-def state_derivative(t, state, torque_body, inertia):
+def symmetric_product(elements, x, y, z):
     """
-    Time derivative of the attitude state: quaternion kinematics and Euler's equations.
+    Return ``S v`` for the symmetric ``S`` given by its upper triangle.
 
     Parameters
     ----------
-    t : float
-        Time, s (unused: the model is autonomous; kept for the ``f(t, y)`` signature of ODE
-        solvers).
-    state : array_like, shape (7,) or (..., 7)
-        ``(qx, qy, qz, qw, wx, wy, wz)``; rad/s for the rates. The quaternion is used as given
-        (not normalised), as an integrator's stage values require.
-    torque_body : array_like, shape (3,) or (..., 3)
-        External torque in body axes, N m (broadcast against ``state``).
-    inertia : Inertia or sequence of float
-        The inertia tensor (an :class:`Inertia`, or values for :meth:`Inertia.from_values`).
+    elements : tuple of 6 float
+        ``(Sxx, Sxy, Sxz, Syy, Syz, Szz)``.
+    x, y, z : float or ndarray
+        Components of ``v`` (floats, or numpy columns of a batch).
 
     Returns
     -------
-    ndarray, shape (7,) or (..., 7)
-        ``(dq/dt, dw/dt)``: 1/s and rad/s^2.
-
-    Notes
-    -----
-    A diagonal tensor uses the principal-axis form
-    ``I1 dw1/dt = M1 + (I2 - I3) w2 w3`` (and cyclic); otherwise ``dw/dt = I^-1 (M - w × I w)``.
-    Both give the same result to rounding for the same tensor.
+    tuple of 3
+        The components of ``S v``.
 
     """
-    inertia = _as_inertia(inertia)
-    state = np.asarray(state, dtype=float)
-    torque = np.asarray(torque_body, dtype=float)
-    q = state[..., :4]
-    w = state[..., 4:]
-    x, y, z, s = np.moveaxis(q, -1, 0)
-    wx, wy, wz = np.moveaxis(w, -1, 0)
-    dq = 0.5 * np.stack([s * wx + y * wz - z * wy,
-                         s * wy + z * wx - x * wz,
-                         s * wz + x * wy - y * wx,
-                         -(x * wx + y * wy + z * wz)], axis=-1)
-    if inertia.is_diagonal:
-        i1, i2, i3 = np.diag(inertia.tensor)
-        mx, my, mz = np.moveaxis(np.broadcast_to(torque, w.shape), -1, 0)
-        dw = np.stack([(mx + (i2 - i3) * wy * wz) / i1,
-                       (my + (i3 - i1) * wz * wx) / i2,
-                       (mz + (i1 - i2) * wx * wy) / i3], axis=-1)
-    else:
-        h = w @ inertia.tensor.T
-        dw = (torque - np.cross(w, h)) @ inertia.inverse.T
-    return np.concatenate([dq, dw], axis=-1)
+    sxx, sxy, sxz, syy, syz, szz = elements
+    return (sxx * x + sxy * y + sxz * z, sxy * x + syy * y + syz * z,
+            sxz * x + syz * y + szz * z)
 
 
-def kinetic_energy(omega, inertia):
+def _upper_triangle(tensor):
+    return tuple(float(tensor[i][j]) for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))
+
+
+class Inputs:
     """
-    Rotational kinetic energy ``T = 1/2 w·I w``.
+    The commands a step holds constant (zero-order hold); the model's terms read them.
+
+    Attributes
+    ----------
+    torque : tuple of 3 float
+        Commanded torque in body axes, N m.
+    torque_inertial : tuple of 3 float
+        Commanded torque in inertial axes, N m (read by
+        :class:`~attitude_sim.core.torques.InertialTorque`).
+
+    """
+
+    __slots__ = ('torque', 'torque_inertial')
+
+    def __init__(self, torque=(0.0, 0.0, 0.0), torque_inertial=(0.0, 0.0, 0.0)):
+        self.torque = tuple(torque)
+        self.torque_inertial = tuple(torque_inertial)
+
+
+class AttitudeModel:
+    """
+    The attitude equations of motion, composed of torque terms and effectors.
 
     Parameters
     ----------
-    omega : array_like, shape (3,) or (..., 3)
-        Body rates in body axes, rad/s.
     inertia : Inertia or sequence of float
-        The body's inertia tensor, kg m^2.
+        The spacecraft's inertia with every effector locked, kg m^2, body axes.
+    torques : sequence, optional
+        Torque terms: ``torque(t, state, inputs)`` returns a body torque ``(mx, my, mz)``, N m.
+    effectors : sequence, optional
+        Internal-momentum effectors, each with
 
-    Returns
-    -------
-    float or ndarray, shape (...)
-        J.
+        - ``size``: number of state entries it owns (they follow the rates, in this order);
+        - ``free_inertia``: ``(3, 3)`` array, the part of ``inertia`` that turns relative to
+          the body (``L_e``), kg m^2;
+        - ``exchange(t, own, inputs) -> (hx, hy, hz, tx, ty, tz, detail)``: its momentum
+          relative to the body (N m s), the torque it applies to the body (N m, ``-tau_e``) and
+          anything :meth:`rates` needs, given its own state entries ``own`` (a tuple);
+        - ``rates(own, detail, ax, ay, az)``: the derivative of its entries given the body's
+          angular acceleration ``(ax, ay, az)``, rad/s^2;
+        - ``momentum(own)`` and ``energy(w, own)``: its momentum relative to the body (the
+          ``h_e`` of :meth:`exchange`) and its share of the kinetic energy (J), on floats or
+          numpy columns alike.
 
-    """
-    inertia = _as_inertia(inertia)
-    omega = np.asarray(omega, dtype=float)
-    return 0.5 * np.einsum('...i,ij,...j->...', omega, inertia.tensor, omega)
+    Raises
+    ------
+    InertiaError
+        For invalid inertia values, or effectors whose free inertia leaves ``I - sum L_e`` not
+        positive definite.
 
-
-def angular_momentum_body(omega, inertia):
-    """
-    Angular momentum in body axes ``H_B = I w``.
-
-    Parameters
+    Attributes
     ----------
-    omega : array_like, shape (3,) or (..., 3)
-        Body rates in body axes, rad/s.
-    inertia : Inertia or sequence of float
-        The body's inertia tensor, kg m^2.
-
-    Returns
-    -------
-    ndarray, shape (3,) or (..., 3)
-        N m s.
+    inertia : Inertia
+    torques, effectors : tuple
+    size : int
+        Floats in the state: 7 plus the effectors' entries.
+    manifold : UnitQuaternionBlock
+        The quaternion block at offset 0 (for the integrators).
 
     """
-    inertia = _as_inertia(inertia)
-    return np.asarray(omega, dtype=float) @ inertia.tensor.T
+
+    def __init__(self, inertia, torques=(), effectors=()):
+        self.inertia = _as_inertia(inertia)
+        self.torques = tuple(torques)
+        self.effectors = tuple(effectors)
+        self.manifold = UnitQuaternionBlock(0)
+        self._inertia_elements = _upper_triangle(self.inertia.tensor)
+        rate_tensor = self.inertia.tensor - sum(
+            (np.asarray(effector.free_inertia, dtype=float) for effector in self.effectors),
+            np.zeros((3, 3)))
+        smallest = float(np.linalg.eigvalsh(rate_tensor)[0])
+        if not smallest > 0.0:
+            raise InertiaError(
+                'the effectors turn %.6g kg m^2 or more of the inertia about some axis than the '
+                'spacecraft has: I - sum L_e has eigenvalue %.6g' % (
+                    float(np.linalg.eigvalsh(self.inertia.tensor)[0]) - smallest, smallest))
+        self._rate_inverse_elements = _upper_triangle(np.linalg.inv(rate_tensor))
+        self._slices = []
+        start = 7
+        for effector in self.effectors:
+            self._slices.append((effector, start, start + effector.size))
+            start += effector.size
+        self.size = start
+
+    def with_torques(self, *torques):
+        """Return the same model with more torque terms (the effectors are shared)."""
+        return AttitudeModel(self.inertia, self.torques + torques, self.effectors)
+
+    def derivative(self, t, state, inputs):
+        """
+        Return the time derivative of ``state`` at ``t``: kinematics and Euler's equations.
+
+        Parameters
+        ----------
+        t : float
+            Time, s (the torque terms may depend on it).
+        state : tuple of float
+            ``size`` floats; the quaternion is used as given (not normalised), as an
+            integrator's stage values require.
+        inputs : Inputs
+            The held commands.
+
+        Returns
+        -------
+        tuple of float
+            ``(dq/dt, dw/dt, ds/dt)``: 1/s, rad/s^2, then the effectors' derivatives.
+
+        """
+        qx, qy, qz, qw, wx, wy, wz = state[:7]
+        mx, my, mz = inputs.torque
+        for term in self.torques:
+            tx, ty, tz = term.torque(t, state, inputs)
+            mx += tx
+            my += ty
+            mz += tz
+        hx, hy, hz = symmetric_product(self._inertia_elements, wx, wy, wz)
+        if self._slices:
+            exchanges = []
+            for effector, start, stop in self._slices:
+                own = state[start:stop]
+                ehx, ehy, ehz, etx, ety, etz, detail = effector.exchange(t, own, inputs)
+                hx += ehx
+                hy += ehy
+                hz += ehz
+                mx += etx
+                my += ety
+                mz += etz
+                exchanges.append((effector, own, detail))
+        ax, ay, az = symmetric_product(self._rate_inverse_elements, mx - (wy * hz - wz * hy),
+                                       my - (wz * hx - wx * hz), mz - (wx * hy - wy * hx))
+        derivative = multiply_kernel(MATH, qx, qy, qz, qw, 0.5 * wx, 0.5 * wy, 0.5 * wz,
+                                     0.0) + (ax, ay, az)
+        if self._slices:
+            for effector, own, detail in exchanges:
+                derivative += effector.rates(own, detail, ax, ay, az)
+        return derivative
+
+    # -- invariants: one state (a tuple of floats) or a batch (an (N, size) array) --------------
+    def angular_momentum_body(self, state):
+        """
+        Return the total angular momentum in body axes ``H = I w + sum_e h_e``, N m s.
+
+        A tuple of 3 floats for one state, an ``(N, 3)`` array for a batch.
+        """
+        components, count = _components(state)
+        return _result(self._momentum(components), count)
+
+    def angular_momentum_inertial(self, state):
+        """Return ``H_I = R(q) H`` (constant when no external torque acts), N m s."""
+        components, count = _components(state)
+        qx, qy, qz, qw = components[:4]
+        return _result(_rotate_kernel(MATH, qx, qy, qz, qw, *self._momentum(components)), count)
+
+    def effector_momentum_body(self, state):
+        """Return the effectors' share ``sum_e h_e`` of :meth:`angular_momentum_body`."""
+        components, count = _components(state)
+        return _result(self._effector_momentum(components), count)
+
+    def kinetic_energy(self, state):
+        """Return ``T = 1/2 w·I w + sum_e T_e``, J (a float, or an ``(N,)`` array)."""
+        components, _ = _components(state)
+        wx, wy, wz = components[4:7]
+        hx, hy, hz = symmetric_product(self._inertia_elements, wx, wy, wz)
+        energy = 0.5 * (wx * hx + wy * hy + wz * hz)
+        for effector, start, stop in self._slices:
+            energy = energy + effector.energy((wx, wy, wz), components[start:stop])
+        return energy
+
+    def _effector_momentum(self, components):
+        hx = hy = hz = 0.0
+        for effector, start, stop in self._slices:
+            ehx, ehy, ehz = effector.momentum(components[start:stop])
+            hx, hy, hz = hx + ehx, hy + ehy, hz + ehz
+        return hx, hy, hz
+
+    def _momentum(self, components):
+        hx, hy, hz = symmetric_product(self._inertia_elements, *components[4:7])
+        ehx, ehy, ehz = self._effector_momentum(components)
+        return hx + ehx, hy + ehy, hz + ehz
+
+    def __repr__(self):
+        """Return ``AttitudeModel(Inertia..., torques=..., effectors=...)``."""
+        return 'AttitudeModel(%r, torques=%r, effectors=%r)' % (
+            self.inertia, self.torques, self.effectors)
 
 
-def angular_momentum_inertial(q, omega, inertia):
-    """
-    Angular momentum in inertial axes ``H_I = R(q) I w``, constant when no torque acts.
-
-    Parameters
-    ----------
-    q : array_like, shape (4,) or (N, 4)
-        Attitude ``(x, y, z, w)`` (body in inertial; normalised before use).
-    omega : array_like, shape (3,) or (N, 3)
-        Body rates in body axes, rad/s.
-    inertia : Inertia or sequence of float
-        The body's inertia tensor, kg m^2.
-
-    Returns
-    -------
-    ndarray, shape (3,) or (N, 3)
-        N m s.
-
-    """
-    # quaternion_rotate_vector normalises q (and refuses a zero or non-finite one).
-    return quaternion_rotate_vector(q, angular_momentum_body(omega, inertia))
+def _components(state):
+    """``(components, count)``: one state's floats (count None), or an (N, n) batch's columns."""
+    if isinstance(state, tuple):
+        return state, None
+    array = np.asarray(state, dtype=float)
+    if array.ndim == 1:
+        return tuple(array.tolist()), None
+    return tuple(array.T), array.shape[0]
 
 
-def principal_axis_rates(omega, inertia):
-    """
-    Body rates in principal axes, ``w_P = A w_B`` with ``A = inertia.body_to_principal``.
-
-    Parameters
-    ----------
-    omega : array_like, shape (3,) or (..., 3)
-        Rates in body axes, rad/s.
-    inertia : Inertia or sequence of float
-        The body's inertia tensor, kg m^2.
-
-    Returns
-    -------
-    ndarray, shape (3,) or (..., 3)
-        Rates in principal axes (ascending moments), rad/s.
-
-    """
-    return np.asarray(omega, dtype=float) @ _as_inertia(inertia).principal_axes
+def _result(values, count):
+    if count is not None:
+        return np.stack([np.broadcast_to(value, (count,)) for value in values], axis=-1)
+    return tuple(values)

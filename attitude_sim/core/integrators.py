@@ -1,83 +1,99 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Fixed-step integrators for the attitude state, each defined by its coefficient table.
+Fixed-step integrators: coefficient tables and one stepping routine that knows nothing of attitude.
 
-State and conventions are those of :mod:`attitude_sim.core.dynamics`: a tuple of 7 Python floats
-``(qx, qy, qz, qw, wx, wy, wz)``; quaternion ROS order, Hamilton, body in inertial
-(``v_I = R(q) v_B``); body rates in body axes, rad/s; ``dq/dt = 1/2 q ⊗ (w, 0)`` and
-``I dw/dt = M - w × (I w)`` with the full symmetric tensor (principal-axis form when it is
-diagonal). The torque ``M`` (N m) is held constant over a step (zero-order hold), in body axes
-or, with ``torque_inertial=True``, in inertial axes: then it is rotated into body axes with the
-stage attitude at every derivative evaluation, not once per step.
+A model is any object with ``size`` (the number of floats in its state), ``derivative(t, state,
+inputs)`` (a tuple of ``size`` floats: the time derivative at ``t``, s) and ``manifold`` (a
+:class:`UnitQuaternionBlock` saying which four components are a quaternion, or None for a state
+in plain coordinates). :mod:`attitude_sim.core.dynamics` builds the attitude model; nothing here
+refers to its physics. ``inputs`` is passed through to every derivative evaluation untouched:
+whatever it holds is held constant over the step (zero-order hold).
 
 Methods (:data:`INTEGRATORS`)
 -----------------------------
-Cost measured on this project's 2-core benchmark machine, CPython 3.11, one step on the float
-path, I = diag(4, 7, 9), torque in body axes (``bench/bench_dynamics.py`` prints the full table,
-including inertial torque and full tensors, which cost 1.3-1.6x more):
+=========  =====  ===========  ===============================================================
+name       order  evaluations  what it is
+=========  =====  ===========  ===============================================================
+``rk4``    4      4            classic Runge-Kutta; the quaternion renormalised after the step
+``cf4``    4      4            commutator-free Lie-group RK4 (Celledoni, Marthinsen & Owren
+                               2003): the quaternion advanced by products of five unit-
+                               quaternion exponentials, ``|q| = 1`` by construction; the other
+                               components as RK4
+``rk8``    8      12           Dormand-Prince 8th order (DOP853's propagating tableau at a
+                               fixed step)
+``gbs14``  14     50           Gragg-Bulirsch-Stoer: explicit midpoint with 2, 4, ..., 14
+                               substeps extrapolated to order 14, for long steps (1-2.5 s)
+=========  =====  ===========  ===============================================================
 
-=========  =====  ==============  ========  ============================================
-name       order  evaluations     µs/step   what it is
-=========  =====  ==============  ========  ============================================
-``rk4``    4      4               2.0       classic Runge-Kutta; q renormalised
-``cf4``    4      4 + 5 exp       3.4       commutator-free Lie-group RK4 (Celledoni,
-                                            Marthinsen & Owren 2003): q advanced by
-                                            products of unit-quaternion exponentials,
-                                            ``|q| = 1`` by construction; rates as RK4
-``rk8``    8      12              10        Dormand-Prince 8th order (DOP853's
-                                            propagating tableau at a fixed step)
-``gbs14``  14     50              29        Gragg-Bulirsch-Stoer: explicit midpoint with
-                                            2, 4, ..., 14 substeps extrapolated to order 14,
-                                            for long steps (1-2.5 s)
-=========  =====  ==============  ========  ============================================
+``bench/bench_dynamics.py`` prints the cost of each (microseconds per step and per evaluation)
+and its accuracy against the closed-form torque-free truth.
 
-Accuracy, torque-free I = diag(4, 7, 9) kg m^2 tumbling at w0 = (0.3, 0.1, 0.2) rad/s over
-600 s, against the Jacobi-elliptic truth (:mod:`attitude_sim.core.analytic`):
+Limits of a step (:meth:`IntegratorMethod.stability_limit`, :meth:`IntegratorMethod.accurate_rate`)
+--------------------------------------------------------------------------------------------------
+The linearised attitude motion oscillates at most as fast as the body turns: the kinematics at
+``|w| / 2`` and the torque-free rates, for any tensor that satisfies the triangle inequality, at
+most at ``|w|`` rad/s. So ``|w| dt`` is the ``|lambda dt|`` of the linear test equation on the
+imaginary axis, and a step is
 
-- ``rk4`` at the default 1 ms: rates 1e-12 rad/s, attitude 5e-12 rad, T and |H_I| drift
-  < 1e-13 (rounding-limited: at 10 ms, 2.6e-11 rad; truncation scales as (|w| dt)^4, so 1 ms
-  keeps 1e-9 rad over 10 minutes up to |w| of about 4 rad/s).
-- ``cf4``: the same rate error as ``rk4`` (its rates are RK4's) and 2-3x less attitude error at
-  a given step; ``rk8``: 1.5e-12 rad at 0.5 s; ``gbs14``: 7e-13 rad at 2.5 s, 7 ms of CPU for the
-  whole 600 s (the benchmark's fastest at 1e-11 rad; Basilisk's best needs 100+ ms).
+- *unstable* (errors grow from step to step without bound) once ``|w| dt`` passes the method's
+  imaginary-axis stability limit, the largest ``y`` with ``|R(i y')| <= 1`` for all ``y' <= y``
+  (``R`` the stability function of the table, computed from it: 2.83 for ``rk4`` and ``cf4``);
+- *inaccurate* (worse than the promise below) at lower rates: over a time ``T`` the attitude
+  error grows as ``C |w| T (|w| dt)^p`` (``p`` the order; truncation per radian turned times the
+  radians turned), with the constant ``C`` measured per method on the torque-free tumble of
+  ``I = diag(4, 7, 9)`` kg m^2 (``IntegratorMethod.error_constant``). The promise: at most
+  1e-9 rad over 10 minutes, which holds for ``|w|`` up to
+  ``(1e-9 / (C 600 dt^p))^(1 / (p + 1))`` rad/s: for ``rk4`` at the default 1 ms, 4.1 rad/s.
 
-``DEFAULT_INTEGRATOR = 'rk4'`` at ``DEFAULT_INTEGRATION_STEP = 0.001`` s: 2 µs per step is 2 ms of
-CPU per simulated second, so a 1 kHz plant at 50x real time spends about 10 % of a core on
-integration; a 1 ms step also bounds the latency of a torque command to 1 ms.
+The stepping routine
+--------------------
+A method (:class:`IntegratorMethod`) is a list of :class:`Value` rows in increment (Shu-Osher)
+form: each value's increment over the step's start is a combination of earlier increments and
+of the scaled derivatives ``dt f(Y_j)``. A Butcher tableau is the special case with no earlier
+increments; the extrapolated midpoint rule builds each substep on the one before last; a
+commutator-free method's quaternion is a product of exponentials of its rows instead. Combining
+increments rather than values keeps the extrapolation's alternating weights from amplifying
+rounding (tested: 1e-12 rad floors over 600 s).
 
-Design
-------
-One engine serves every table. A method (:class:`IntegratorMethod`) is a list of
-:class:`Value` rows in increment (Shu-Osher) form: each value's increment over the step's start
-is a combination of earlier increments and of the scaled derivatives ``K_j = dt f(Y_j)``. A
-Butcher tableau is the special case with no earlier increments; the extrapolated midpoint rule
-builds each substep on the one before last; a commutator-free method's quaternion is a product
-of exponentials of its rows instead. From a table and the tensor form (diagonal or full) the
-engine writes the straight-line Python source of one step, coefficients as literals, zero terms
-dropped and equal coefficients factored, and compiles it once (:func:`step_source` shows it).
-Measured on RK4, this generated step costs 2 µs against 7.7 µs for a loop over the same
-coefficient table with a float derivative and about 40 µs with numpy 7-vectors (per-call
-overhead, not arithmetic, dominates a 7-float step in CPython), so the hot path is the
-generated code. Combining increments rather than values keeps the extrapolation's alternating
-weights from amplifying rounding (tested: 1e-12 rad floors over 600 s).
+From a table and the state size, :func:`step_source` writes the straight-line Python of one step:
+the stage values as plain linear combinations of the state's floats (coefficients times ``dt``
+computed once per step, zero terms dropped, equal coefficients factored), the calls of the
+model's derivative, and for a commutator-free method the calls of the manifold's
+:meth:`~UnitQuaternionBlock.algebra` and :meth:`~UnitQuaternionBlock.exponential`. It holds no
+physics: the model's ``derivative`` is the only code that knows the equations. Per-call
+overhead, not arithmetic, dominates a 7-float step in CPython, and written out the combination
+costs about half as much as the same table run by a loop (``bench/bench_dynamics.py`` measures
+both), so the hot path is the written-out combination.
 
-After each step the quaternion is renormalised; ``Stepper.norm_error`` reports ``| |q| - 1 |``
-of the last step before that renormalisation (what the method itself lost: ~1e-16 for ``cf4``,
-O(dt^5) for the others). Pass Python floats: numpy scalars work but make a step ~2.5x slower.
+After each step the quaternion block is renormalised; ``Stepper.norm_error`` reports
+``| |q| - 1 |`` of the last step before that renormalisation (what the method itself lost:
+~1e-16 for ``cf4``, O(dt^5) for the others). Pass Python floats: numpy scalars work but make a
+step several times slower.
 """
 
 from dataclasses import dataclass
 from fractions import Fraction
+import functools
 import math
 
-from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.quaternion import multiply_kernel
+from attitude_sim.core.rotations.rotation_vector import _rotation_vector_quaternion_kernel
+import numpy as np
 
 #: Name of the method the simulator uses unless told otherwise.
 DEFAULT_INTEGRATOR = 'rk4'
 
 #: Default fixed integration step, s (1 kHz).
 DEFAULT_INTEGRATION_STEP = 0.001
+
+_INFINITY = math.inf
+
+#: The accuracy promise behind :meth:`IntegratorMethod.accurate_rate`: attitude error, rad, ...
+PROMISED_ERROR = 1e-9
+#: ... over this time, s.
+PROMISED_DURATION = 600.0
 
 
 @dataclass(frozen=True)
@@ -131,6 +147,9 @@ class IntegratorMethod:
         The update ``y0 + D_out`` (never evaluated within the step).
     description : str
         One line for documentation and error messages.
+    error_constant : float
+        ``C`` of the attitude error ``C |w| T (|w| dt)^order`` after a time ``T`` (see the
+        module docstring), measured on torque-free tumbles; used by :meth:`accurate_rate`.
 
     """
 
@@ -140,23 +159,44 @@ class IntegratorMethod:
     values: tuple
     output: Value
     description: str
+    error_constant: float
 
     @property
     def evaluations(self):
         """Count the derivative evaluations per step."""
         return sum(1 for value in self.values if value.evaluate)
 
-    @property
-    def stages(self):
-        """Alias of :attr:`evaluations` (stages = derivative evaluations per step)."""
-        return self.evaluations
+    @functools.cached_property
+    def stability_limit(self):
+        """
+        Return the imaginary-axis stability limit of the table.
 
-    @property
-    def exponentials(self):
-        """Quaternion exponentials per step (0 for a Runge-Kutta method)."""
-        if self.kind != 'commutator_free':
-            return 0
-        return sum(len(value.rows) for value in self.values + (self.output,))
+        The largest ``y`` (to 1e-3) such that ``|R(i y')| <= 1 + 1e-9`` for every ``y' <= y``,
+        with ``R(z) = 1 + z b^T (I - z A)^-1 1`` the stability function of the Butcher tableau
+        (for a commutator-free method, that of its linear components). The slack forgives the
+        extrapolation's ``|R| - 1`` of a few 1e-9 near ``y = 1``: below 1e-9 per step an error
+        grows by less than 1e-3 over a million steps.
+        """
+        a, b, _ = (np.array(part) for part in self.butcher_tableau())
+        z = 1j * np.arange(1, 40001) * 1e-3
+        stages = []
+        for row in a:
+            stages.append(1.0 + z * sum(coefficient * stage for coefficient, stage
+                                        in zip(row, stages) if coefficient))
+        growth = np.abs(1.0 + z * sum(weight * stage for weight, stage in zip(b, stages)))
+        unstable = np.flatnonzero(growth > 1.0 + 1e-9)
+        return float(z[unstable[0] - 1].imag) if unstable.size else float(z[-1].imag)
+
+    def accurate_rate(self, dt):
+        """
+        Return the largest ``|w|`` (rad/s) at which a step ``dt`` (s) keeps the promise.
+
+        The promise: attitude error at most :data:`PROMISED_ERROR` rad over
+        :data:`PROMISED_DURATION` s, from ``C |w| T (|w| dt)^p <= error``.
+        """
+        p = self.order
+        return (PROMISED_ERROR / (self.error_constant * PROMISED_DURATION * abs(dt) ** p)) ** (
+            1.0 / (p + 1))
 
     def butcher_tableau(self):
         """
@@ -172,10 +212,21 @@ class IntegratorMethod:
             Stage times as fractions of the step, ``c_i = sum_j a[i][j]``.
 
         """
+        *expanded, b_full = self.expanded_rows()
+        stages = [i for i, value in enumerate(self.values) if value.evaluate]
+        a = [[expanded[i][j] for j in stages] for i in stages]
+        return a, [b_full[j] for j in stages], [math.fsum(row) for row in a]
+
+    def expanded_rows(self):
+        """
+        Return each value's increment (and last the update's) as one row over all values.
+
+        ``D_i = sum_j row_i[j] K_j``: the bases expanded into their own rows. ``fsum(row_i)``
+        is the value's time within the step, as a fraction of ``dt``.
+        """
         n = len(self.values)
         expanded = []
-
-        def expand(value):
+        for value in self.values + (self.output,):
             row = [0.0] * n
             for index, coefficient in value.base:
                 for j in range(n):
@@ -183,17 +234,11 @@ class IntegratorMethod:
             for extra in value.rows:
                 for j in range(n):
                     row[j] += extra[j]
-            return row
-
-        for value in self.values:
-            expanded.append(expand(value))
-        stages = [i for i, value in enumerate(self.values) if value.evaluate]
-        a = [[expanded[i][j] for j in stages] for i in stages]
-        b_full = expand(self.output)
-        return a, [b_full[j] for j in stages], [math.fsum(row) for row in a]
+            expanded.append(row)
+        return expanded
 
 
-def _runge_kutta(name, order, rows, weights, description):
+def _runge_kutta(name, order, rows, weights, description, error_constant):
     """Build a method from its Butcher tableau (``rows[i]``: the stage's row, zero-padded)."""
     n = len(weights)
 
@@ -202,10 +247,10 @@ def _runge_kutta(name, order, rows, weights, description):
 
     values = (Value(),) + tuple(Value(rows=padded(row)) for row in rows[1:])
     return IntegratorMethod(name, order, 'runge_kutta', values, Value(rows=padded(weights)),
-                            description)
+                            description, error_constant)
 
 
-def _extrapolated_midpoint(name, sequence, description):
+def _extrapolated_midpoint(name, sequence, description, error_constant):
     """
     Gragg-Bulirsch-Stoer: explicit midpoint rule with ``n_j`` substeps, extrapolated to 0.
 
@@ -244,7 +289,7 @@ def _extrapolated_midpoint(name, sequence, description):
         weights.append(float(weight))
     output = Value(base=tuple(zip(finals, weights)))
     return IntegratorMethod(name, 2 * len(sequence), 'runge_kutta', tuple(values), output,
-                            description)
+                            description, error_constant)
 
 
 # Dormand & Prince (1980) / Hairer, Norsett & Wanner, Solving ODEs I, DOP853: the 12-stage
@@ -286,6 +331,17 @@ _DOP853_WEIGHTS = (
     3.1116436695781989440891606237e-1, -1.52160949662516078556178806805e-1,
     2.01365400804030348374776537501e-1, 4.47106157277725905176885569043e-2)
 
+# Error constants C (module docstring): the largest values measured over 600 s of torque-free
+# tumbles (truth: the Jacobi-elliptic solution) of five bodies, diag(4, 7, 9), (0.061, 0.144,
+# 0.185), (1, 2, 2.9), (1, 1.5, 2.4) and (2, 2.2, 3) kg m^2, two random rate directions each, in
+# the truncation-dominated range (|w| dt = 0.008 for rk4 and cf4, 0.5 for rk8, 1.8 for gbs14),
+# times 1.1-1.5. They spread with the inertia ratios (rk4 5e-4 to 1.35e-3, cf4 7e-6 to 1.4e-3,
+# rk8 3e-10 to 3.5e-7, gbs14 4e-17 to 3e-12): the bound is for the worst of these bodies.
+_RK4_ERROR_CONSTANT = 1.5e-3
+_CF4_ERROR_CONSTANT = 1.5e-3
+_RK8_ERROR_CONSTANT = 5e-7
+_GBS14_ERROR_CONSTANT = 5e-12
+
 # Celledoni, Marthinsen & Owren (2003), "Commutator-free Lie group methods", the 4th-order
 # method on the classic RK4 stages. Rows are listed in order of application: the body rates act
 # on the right of q (dq/dt = q ⊗ w/2), so q_i = q_base ⊗ exp(first) ⊗ exp(second).
@@ -297,23 +353,26 @@ _CF4 = IntegratorMethod(
      Value(base=((1, 1.0),), rows=((-0.5, 0.0, 1.0, 0.0),))),
     Value(rows=((0.25, 1 / 6, 1 / 6, -1 / 12), (-1 / 12, 1 / 6, 1 / 6, 0.25))),
     'commutator-free Lie-group RK4 (Celledoni-Marthinsen-Owren): 4 evaluations and 5 unit-'
-    'quaternion exponentials per step, |q| = 1 by construction')
+    'quaternion exponentials per step, |q| = 1 by construction',
+    error_constant=_CF4_ERROR_CONSTANT)
 
 #: The registry: name -> :class:`IntegratorMethod`.
 INTEGRATORS = {
     method.name: method for method in (
         _runge_kutta(
             'rk4', 4, ((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)), (1 / 6, 1 / 3, 1 / 3, 1 / 6),
-            'classic 4th-order Runge-Kutta: 4 evaluations per step, q renormalised'),
+            'classic 4th-order Runge-Kutta: 4 evaluations per step, q renormalised',
+            _RK4_ERROR_CONSTANT),
         _runge_kutta(
             'rk8', 8, _DOP853_ROWS, _DOP853_WEIGHTS,
             'Dormand-Prince 8th-order Runge-Kutta (DOP853 tableau, fixed step): 12 evaluations '
-            'per step, q renormalised'),
+            'per step, q renormalised', _RK8_ERROR_CONSTANT),
         _CF4,
         _extrapolated_midpoint(
             'gbs14', (2, 4, 6, 8, 10, 12, 14),
             'Gragg-Bulirsch-Stoer extrapolated midpoint, fixed sequence 2, 4, ..., 14, order 14: '
-            '50 evaluations per step, for long steps (seconds); q renormalised'),
+            '50 evaluations per step, for long steps (seconds); q renormalised',
+            _GBS14_ERROR_CONSTANT),
     )
 }
 
@@ -345,352 +404,268 @@ for _method in INTEGRATORS.values():
 
 
 # ---------------------------------------------------------------------------------------------
-# The engine: straight-line source of one step from a table.
+# The manifold of the attitude-like states, and the one stepping routine.
 
-def _literal(value):
-    return repr(float(value))
+class UnitQuaternionBlock:
+    """
+    Four components of a state that are a quaternion ``(x, y, z, w)`` moved from the right.
+
+    The block's motion is ``dq/dt = 1/2 q ⊗ (v, 0)`` for some vector ``v`` (rad/s; for an
+    attitude, the body rates): the group of unit quaternions acting on itself by right
+    multiplication, whose Lie algebra is the rotation-vector rates. The stepping routine uses
+    it for commutator-free methods (:meth:`algebra`, :meth:`exponential`) and, after every
+    step of any method, to put the quaternion back on the unit sphere (:meth:`project`).
+
+    Parameters
+    ----------
+    offset : int
+        Index of the block's ``x`` component in the state.
+
+    """
+
+    def __init__(self, offset):
+        self.offset = int(offset)
+
+    @staticmethod
+    def algebra(x, y, z, w, dx, dy, dz, dw):
+        """
+        Return the ``v`` (rad/s) of a derivative: the vector part of ``2 q^-1 ⊗ dq/dt``.
+
+        ``q^-1 = conj(q) / |q|^2``; the scalar part of ``conj(q) ⊗ dq/dt`` vanishes for a
+        derivative tangent to the sphere and is dropped.
+        """
+        scale = 2.0 / (x * x + y * y + z * z + w * w)
+        vx, vy, vz, _ = multiply_kernel(MATH, -x, -y, -z, w, dx, dy, dz, dw)
+        return vx * scale, vy * scale, vz * scale
+
+    @staticmethod
+    def exponential(x, y, z, w, vx, vy, vz):
+        """Return ``q ⊗ exp(v)``: ``q`` turned about its own axes by the rotation vector ``v``."""
+        return multiply_kernel(MATH, x, y, z, w,
+                               *_rotation_vector_quaternion_kernel(MATH, vx, vy, vz))
+
+    def project(self, state):
+        """
+        Return ``(state with the block divided by its norm, |q|^2 before)``.
+
+        A zero or non-finite block gives NaN components (the caller checks the squared norm).
+        """
+        start = self.offset
+        x, y, z, w = state[start:start + 4]
+        norm_square = x * x + y * y + z * z + w * w
+        scale = 1.0 / math.sqrt(norm_square) if 0.0 < norm_square < _INFINITY else math.nan
+        return (state[:start] + (x * scale, y * scale, z * scale, w * scale) +
+                state[start + 4:]), norm_square
 
 
-def _combination(terms):
-    """Source of ``sum(c * name)`` over the non-zero terms, equal coefficients factored out."""
-    groups = {}
-    for coefficient, name in terms:
-        if coefficient != 0.0:
-            groups.setdefault(coefficient, []).append(name)
-    parts = []
-    for coefficient, names in groups.items():
-        operand = names[0] if len(names) == 1 else '(%s)' % ' + '.join(names)
-        if abs(coefficient) != 1.0:
-            operand = '%s * %s' % (_literal(abs(coefficient)), operand)
-        parts.append(('-' if coefficient < 0.0 else '+', operand))
-    if not parts:
-        return ''
-    sign, first = parts[0]
-    return ('-' if sign == '-' else '') + first + ''.join(' %s %s' % p for p in parts[1:])
-
-
-def _shifted(base, expression):
-    return '%s + (%s)' % (base, expression) if expression else base
-
-
-class _Writer:
-    """Accumulates indented source lines and hands out fresh temporary names."""
+class _Source:
+    """Accumulates the indented lines of a step and names its dt-scaled coefficients."""
 
     def __init__(self):
         self.lines = []
-        self.indent = 0
-        self.serial = 0
+        self.scaled = {}
 
-    def __call__(self, line):
-        self.lines.append('    ' * self.indent + line)
+    def __call__(self, line, indent=2):
+        self.lines.append('    ' * indent + line)
 
-    def fresh(self, prefix):
-        self.serial += 1
-        return '%s%d' % (prefix, self.serial)
-
-
-def _emit_body_torque(out, quaternion, diagonal, inertial):
-    """Names of this evaluation's body torque terms (scaled by dt / I_i for a diagonal tensor)."""
-    if not inertial:
-        return ('mx', 'my', 'mz')
-    x, y, z, w = quaternion
-    # conj(q) ⊗ M ⊗ q = |q|^2 M - w t + u x t with t = 2 u x M (u, w: vector and scalar part of
-    # q): R(q)^T M on |q| = 1. Stage quaternions of an RK method are off the sphere by O(dt^2);
-    # this smooth extension keeps the method's order (the exact flow stays on the sphere), and
-    # being the sandwich product it commutes with a change of body axes, so the principal and
-    # the full-tensor forms give the same trajectory to rounding.
-    out('ux = %s * mz2 - %s * my2' % (y, z))
-    out('uy = %s * mx2 - %s * mz2' % (z, x))
-    out('uz = %s * my2 - %s * mx2' % (x, y))
-    out('un = %s * %s + %s * %s + %s * %s + %s * %s' % (x, x, y, y, z, z, w, w))
-    out('bx = un * mx - %s * ux + %s * uz - %s * uy' % (w, y, z))
-    out('by = un * my - %s * uy + %s * ux - %s * uz' % (w, z, x))
-    out('bz = un * mz - %s * uz + %s * uy - %s * ux' % (w, x, y))
-    if diagonal:
-        return ('jx * bx', 'jy * by', 'jz * bz')
-    return ('bx', 'by', 'bz')
+    def times_dt(self, coefficient):
+        """Name of the local ``coefficient * dt`` (declared at the top of the step)."""
+        if coefficient == 1.0:
+            return 'dt'
+        if coefficient not in self.scaled:
+            self.scaled[coefficient] = 'h%d' % len(self.scaled)
+        return self.scaled[coefficient]
 
 
-def _emit_rates_derivative(out, index, quaternion, rates, diagonal, inertial):
-    """``Kp, Kq, Kr`` of an evaluation: ``dt * dw/dt``."""
-    p, q, r = rates
-    tx, ty, tz = _emit_body_torque(out, quaternion, diagonal, inertial)
-    if diagonal:
-        # Principal-axis form, gx = dt (I2 - I3) / I1 and cyclic.
-        out('Kp%d = %s + gx * %s * %s' % (index, tx, q, r))
-        out('Kq%d = %s + gy * %s * %s' % (index, ty, r, p))
-        out('Kr%d = %s + gz * %s * %s' % (index, tz, p, q))
-        return
-    # Full tensor: dt I^-1 (M - w x I w), Jab = dt (I^-1)_ab.
-    out('hx = Ixx * %s + Ixy * %s + Ixz * %s' % (p, q, r))
-    out('hy = Ixy * %s + Iyy * %s + Iyz * %s' % (p, q, r))
-    out('hz = Ixz * %s + Iyz * %s + Izz * %s' % (p, q, r))
-    out('ex = %s - %s * hz + %s * hy' % (tx, q, r))
-    out('ey = %s - %s * hx + %s * hz' % (ty, r, p))
-    out('ez = %s - %s * hy + %s * hx' % (tz, p, q))
-    out('Kp%d = Jxx * ex + Jxy * ey + Jxz * ez' % index)
-    out('Kq%d = Jxy * ex + Jyy * ey + Jyz * ez' % index)
-    out('Kr%d = Jxz * ex + Jyz * ey + Jzz * ez' % index)
-
-
-def _emit_quaternion_derivative(out, index, quaternion, rates):
-    """``Kx, Ky, Kz, Kw`` of an evaluation: ``dt * dq/dt = q ⊗ (dt w / 2, 0)``."""
-    x, y, z, w = quaternion
-    p, q, r = rates
-    out('ax = hdt * %s' % p)
-    out('ay = hdt * %s' % q)
-    out('az = hdt * %s' % r)
-    out('Kx%d = %s * ax + %s * az - %s * ay' % (index, w, y, z))
-    out('Ky%d = %s * ay + %s * ax - %s * az' % (index, w, z, x))
-    out('Kz%d = %s * az + %s * ay - %s * ax' % (index, w, x, y))
-    out('Kw%d = -(%s * ax + %s * ay + %s * az)' % (index, x, y, z))
-
-
-def _emit_exponential_product(out, base, row):
-    """Emit ``base ⊗ exp(sum_j row[j] F_j)`` (``F_j = dt w_j / 2``); return the result's names."""
-    for axis in 'xyz':
-        out('v%s = %s' % (axis, _combination(
-            [(coefficient, 'F%s%d' % (axis, j)) for j, coefficient in enumerate(row)]) or '0.0'))
-    out('an = sqrt(vx * vx + vy * vy + vz * vz)')
-    # sin(a) / a; below 1e-4 rad its series to a^2 is exact in double precision (a^4 / 120).
-    out('sa = sin(an) / an if an > 1e-4 else 1.0 - an * an / 6.0')
-    out('ew = cos(an)')
-    out('ex = sa * vx')
-    out('ey = sa * vy')
-    out('ez = sa * vz')
-    bx, by, bz, bw = base
-    names = tuple(out.fresh(prefix) for prefix in ('ux', 'uy', 'uz', 'uw'))
-    out('%s = %s * ex + %s * ew + %s * ez - %s * ey' % (names[0], bw, bx, by, bz))
-    out('%s = %s * ey - %s * ez + %s * ew + %s * ex' % (names[1], bw, bx, by, bz))
-    out('%s = %s * ez + %s * ey - %s * ex + %s * ew' % (names[2], bw, bx, by, bz))
-    out('%s = %s * ew - %s * ex - %s * ey - %s * ez' % (names[3], bw, bx, by, bz))
-    return names
-
-
-def _increment_terms(value, axis, size):
-    """Terms of ``D_i`` for one component: base increments and summed rows times K."""
-    summed = [math.fsum(column) for column in zip(*value.rows)] if value.rows else [0.0] * size
-    terms = [(coefficient, 'd%s%d' % (axis, index)) for index, coefficient in value.base
-             if index != 0]
-    return terms + [(summed[j], 'K%s%d' % (axis, j)) for j in range(size)]
-
-
-def _emit_step(out, method, diagonal, inertial):
-    """Emit the stages and the update of ``method`` (the torque constants already set up)."""
-    size = len(method.values)
-    group = method.kind == 'commutator_free'
-    linear = 'pqr' if group else 'xyzwpqr'
-    bases = {index for value in method.values + (method.output,) for index, _ in value.base}
-    quaternions = {0: ('x0', 'y0', 'z0', 'w0')}
-    for i, value in enumerate(method.values):
-        if i:
-            for axis in linear:
-                expression = _combination(_increment_terms(value, axis, size))
-                if i in bases:
-                    out('d%s%d = %s' % (axis, i, expression or '0.0'))
-                    if value.evaluate:
-                        out('%s%d = %s0 + d%s%d' % (axis, i, axis, axis, i))
-                elif value.evaluate:
-                    out('%s%d = %s' % (axis, i, _shifted(axis + '0', expression)))
-            if group:
-                names = quaternions[value.base[0][0]] if value.base else quaternions[0]
-                for row in value.rows:
-                    names = _emit_exponential_product(out, names, row)
-                quaternions[i] = names
-            else:
-                quaternions[i] = tuple('%s%d' % (axis, i) for axis in 'xyzw')
-        if not value.evaluate:
-            continue
-        rates = tuple('%s%d' % (axis, i) for axis in 'pqr')
-        _emit_rates_derivative(out, i, quaternions[i], rates, diagonal, inertial)
-        if group:
-            for axis, rate in zip('xyz', rates):
-                out('F%s%d = hdt * %s' % (axis, i, rate))
-        else:
-            _emit_quaternion_derivative(out, i, quaternions[i], rates)
-    for axis in linear:
-        out('%s = %s' % (axis, _shifted(
-            axis + '0', _combination(_increment_terms(method.output, axis, size)))))
-    if group:
-        names = quaternions[method.output.base[0][0]] if method.output.base else quaternions[0]
-        for row in method.output.rows:
-            names = _emit_exponential_product(out, names, row)
-        for axis, name in zip('xyzw', names):
-            out('%s = %s' % (axis, name))
-
-
-def step_source(method, diagonal):
+def _combination(source, terms):
     """
-    Write the Python source of the factory whose closure is one step of ``method``.
+    Source of ``sum(coefficient * name)`` over ``(coefficient, scaled, name)`` terms.
+
+    ``scaled`` terms are multiplied by ``dt`` too; zero terms are dropped and the names that
+    share a coefficient are added before the one multiplication. Empty: ``''``.
+    """
+    groups = {}
+    for coefficient, scaled, name in terms:
+        if coefficient != 0.0:
+            groups.setdefault((coefficient, scaled), []).append(name)
+    parts = []
+    for (coefficient, scaled), names in groups.items():
+        operand = names[0] if len(names) == 1 else '(%s)' % ' + '.join(names)
+        if scaled:
+            parts.append('+ %s * %s' % (source.times_dt(coefficient), operand))
+        elif coefficient == 1.0:
+            parts.append('+ ' + operand)
+        else:
+            parts.append('+ %r * %s' % (coefficient, operand))
+    return ' '.join(parts)[2:]
+
+
+def _increment_terms(value, component, evaluated):
+    """Terms of one component's increment: earlier increments, then summed rows times K."""
+    terms = [(coefficient, False, 'd%d_%d' % (index, component))
+             for index, coefficient in value.base if index != 0]
+    summed = [math.fsum(column) for column in zip(*value.rows)]
+    return terms + [(summed[j], True, 'k%d_%d' % (j, component)) for j in evaluated
+                    if j < len(summed)]
+
+
+def step_source(method, size, manifold_offset=None):
+    """
+    Write the Python source of one step of ``method`` for a state of ``size`` floats.
 
     Parameters
     ----------
     method : IntegratorMethod or str
         The table, or its name in :data:`INTEGRATORS`.
-    diagonal : bool
-        Principal-axis (diagonal tensor) or full-tensor form of Euler's equations.
+    size : int
+        Number of floats in the state.
+    manifold_offset : int, optional
+        Index of the quaternion block (required for a commutator-free method).
 
     Returns
     -------
     str
-        ``def factory(<inertia constants>, norm, sqrt, sin, cos): def step(...): ...``.
+        ``def factory(f, algebra, exponential): def step(t, y, dt, u): ...; return step``:
+        ``step`` returns the state after ``dt`` (the quaternion block not yet renormalised).
 
     """
     if isinstance(method, str):
         method = INTEGRATORS[method]
-    out = _Writer()
-    constants = ('GX, GY, GZ, JX, JY, JZ' if diagonal else
-                 'Ixx, Ixy, Ixz, Iyy, Iyz, Izz, NXX, NXY, NXZ, NYY, NYZ, NZZ')
-    out('def factory(%s, norm, sqrt, sin, cos):' % constants)
-    out.indent = 1
-    out('def step(state, dt, torque, torque_inertial=False):')
-    out.indent = 2
-    out('x0, y0, z0, w0, p0, q0, r0 = state')
-    out('mx, my, mz = torque')
-    out('hdt = 0.5 * dt')
-    if diagonal:
-        out('gx = dt * GX')
-        out('gy = dt * GY')
-        out('gz = dt * GZ')
-    else:
-        for name in ('xx', 'xy', 'xz', 'yy', 'yz', 'zz'):
-            out('J%s = dt * N%s' % (name, name.upper()))
-    out('if torque_inertial:')
-    out.indent = 3
-    # The sandwich product scales with |q|^2: divide by the start's, so a caller's non-unit q
-    # rotates the torque as its unit direction would.
-    out('n0 = 1.0 / (x0 * x0 + y0 * y0 + z0 * z0 + w0 * w0)')
-    out('mx = n0 * mx')
-    out('my = n0 * my')
-    out('mz = n0 * mz')
-    out('mx2 = mx + mx')
-    out('my2 = my + my')
-    out('mz2 = mz + mz')
-    if diagonal:
-        out('jx = dt * JX')
-        out('jy = dt * JY')
-        out('jz = dt * JZ')
-    _emit_step(out, method, diagonal, True)
-    out.indent = 2
-    out('else:')
-    out.indent = 3
-    if diagonal:
-        out('mx = dt * JX * mx')
-        out('my = dt * JY * my')
-        out('mz = dt * JZ * mz')
-    _emit_step(out, method, diagonal, False)
-    out.indent = 2
-    out('n = x * x + y * y + z * z + w * w')
-    out('norm[0] = n')
-    out('n = 1.0 / sqrt(n)')
-    out('return (x * n, y * n, z * n, w * n, p, q, r)')
-    out.indent = 1
-    out('return step')
-    return '\n'.join(out.lines) + '\n'
+    group = method.kind == 'commutator_free'
+    if group and manifold_offset is None:
+        raise ValueError('%s needs a state with a quaternion block' % method.name)
+    block = range(manifold_offset, manifold_offset + 4) if group else range(0)
+    linear = [c for c in range(size) if c not in block]
+    times = [math.fsum(row) for row in method.expanded_rows()]
+    bases = {index for value in method.values + (method.output,) for index, _ in value.base}
+    evaluated = []
+    quaternions = {0: tuple('y%d' % c for c in block)}
+    body = _Source()
+
+    def exponentials(value, serial):
+        names = quaternions[value.base[0][0]] if value.base else quaternions[0]
+        for number, row in enumerate(value.rows):
+            rotation = [_combination(body, [(coefficient, True, 'v%d_%d' % (j, axis))
+                                            for j, coefficient in enumerate(row)]) or '0.0'
+                        for axis in range(3)]
+            new = tuple('q%s_%d_%d' % (serial, number, axis) for axis in range(4))
+            body('%s = exponential(%s, %s)' % (', '.join(new), ', '.join(names),
+                                               ', '.join(rotation)))
+            names = new
+        return names
+
+    for i, value in enumerate(method.values):
+        components = ['y%d' % c for c in range(size)]
+        if i:
+            for c in linear:
+                expression = _combination(body, _increment_terms(value, c, evaluated))
+                if i in bases:
+                    body('d%d_%d = %s' % (i, c, expression or '0.0'))
+                    components[c] = 'y%d + d%d_%d' % (c, i, c)
+                elif expression:
+                    components[c] = 'y%d + %s' % (c, expression)
+            if group:
+                quaternions[i] = exponentials(value, i)
+                for c, name in zip(block, quaternions[i]):
+                    components[c] = name
+        if not value.evaluate:
+            continue
+        stage_time = 't' if times[i] == 0.0 else 't + %s' % body.times_dt(times[i])
+        state = 'y' if i == 0 else '(%s,)' % ', '.join(components)
+        body('%s, = f(%s, %s, u)' % (', '.join('k%d_%d' % (i, c) for c in range(size)),
+                                     stage_time, state))
+        if group:
+            body('v%d_0, v%d_1, v%d_2 = algebra(%s, %s)' % (
+                i, i, i, ', '.join(quaternions[i]),
+                ', '.join('k%d_%d' % (i, c) for c in block)))
+        evaluated.append(i)
+    result = ['y%d' % c for c in range(size)]
+    for c in linear:
+        expression = _combination(body, _increment_terms(method.output, c, evaluated))
+        if expression:
+            result[c] = 'y%d + %s' % (c, expression)
+    if group:
+        for c, name in zip(block, exponentials(method.output, 'out')):
+            result[c] = name
+    body('return (%s,)' % ', '.join(result))
+    head = ['def factory(f, algebra, exponential):', '    def step(t, y, dt, u):',
+            '        %s, = y' % ', '.join('y%d' % c for c in range(size))]
+    head += ['        %s = %r * dt' % (name, coefficient)
+             for coefficient, name in body.scaled.items()]
+    return '\n'.join(head + body.lines + ['    return step']) + '\n'
 
 
-_FACTORIES = {}
-
-
-def _factory(method, diagonal):
-    key = (method, diagonal)
-    if key not in _FACTORIES:
-        namespace = {}
-        code = compile(step_source(method, diagonal), '<%s step, %s tensor>'
-                       % (method.name, 'diagonal' if diagonal else 'full'), 'exec')
-        exec(code, namespace)  # noqa: S102 - our own generated source, from our own tables
-        _FACTORIES[key] = namespace['factory']
-    return _FACTORIES[key]
+@functools.lru_cache(maxsize=None)
+def _compiled(method_name, size, manifold_offset):
+    namespace = {}
+    source = step_source(method_name, size, manifold_offset)
+    code = compile(source, '<%s step, %d floats>' % (method_name, size), 'exec')
+    exec(code, namespace)  # noqa: S102 - linear combinations written from our own tables
+    return namespace['factory']
 
 
 class Stepper:
     """
-    One method bound to one inertia tensor: ``step`` advances a float state by ``dt``.
+    One method bound to one model: :attr:`step` advances a state of floats by ``dt``.
 
     Attributes
     ----------
-    name : str
-    order : int
     method : IntegratorMethod
-    inertia : Inertia
+    model : object
+        ``size``, ``derivative(t, state, inputs)`` and ``manifold`` (see the module docstring).
+    name, order : str, int
+        The method's.
     step : callable
-        ``step(state, dt, torque, torque_inertial=False) -> state``: ``state`` a sequence of 7
-        floats ``(qx, qy, qz, qw, wx, wy, wz)``, ``dt`` in s, ``torque`` 3 floats in N m held
-        constant over the step (body axes, or inertial axes when ``torque_inertial``). Returns a
-        new tuple of 7 floats with ``|q| = 1``. ``dt`` may be negative (backwards in time).
+        ``step(t, state, dt, inputs) -> state``: advance ``state`` (a tuple of ``model.size``
+        floats) from ``t`` (s) by ``dt`` (s; may be negative, backwards in time) with ``inputs``
+        passed to every derivative evaluation, then renormalise the quaternion block. A zero
+        or non-finite quaternion comes back as NaN.
 
     """
 
-    def __init__(self, method, inertia):
-        """Compile (once per method and tensor form) and bind the step: use make_stepper."""
+    def __init__(self, method, model):
+        """Bind ``method`` to ``model``; use :func:`make_stepper`."""
         self.method = method
+        self.model = model
         self.name = method.name
         self.order = method.order
-        self.inertia = inertia
-        self._norm = [1.0]
-        if inertia.is_diagonal:
-            i1, i2, i3 = (float(v) for v in inertia.tensor.diagonal())
-            constants = ((i2 - i3) / i1, (i3 - i1) / i2, (i1 - i2) / i3, 1.0 / i1, 1.0 / i2,
-                         1.0 / i3)
-        else:
-            t = inertia.tensor
-            n = inertia.inverse
-            constants = tuple(float(v) for v in (
-                t[0, 0], t[0, 1], t[0, 2], t[1, 1], t[1, 2], t[2, 2],
-                n[0, 0], n[0, 1], n[0, 2], n[1, 1], n[1, 2], n[2, 2]))
-        self.step = _factory(method, inertia.is_diagonal)(
-            *constants, self._norm, math.sqrt, math.sin, math.cos)
+        manifold = model.manifold
+        offset = None if manifold is None else manifold.offset
+        advance = _compiled(method.name, model.size, offset)(
+            model.derivative, UnitQuaternionBlock.algebra, UnitQuaternionBlock.exponential)
+        self._norm_square = [1.0]
+        if manifold is None:
+            self.step = advance
+            return
+        project, norm_square = manifold.project, self._norm_square
+
+        def step(t, state, dt, inputs):
+            state, norm_square[0] = project(advance(t, state, dt, inputs))
+            return state
+
+        self.step = step
 
     @property
     def norm_error(self):
         """``| |q| - 1 |`` after the last step, before renormalisation (0 before any step)."""
-        return abs(math.sqrt(self._norm[0]) - 1.0)
-
-    def propagate(self, state, dt, steps, torque=(0.0, 0.0, 0.0), torque_inertial=False):
-        """
-        Take ``steps`` steps of ``dt`` with one held torque; return the final state.
-
-        Parameters
-        ----------
-        state : sequence of 7 float
-            ``(qx, qy, qz, qw, wx, wy, wz)``, rad/s for the rates.
-        dt : float
-            Step, s.
-        steps : int
-            Number of steps.
-        torque : sequence of 3 float, optional
-            N m, held over all the steps.
-        torque_inertial : bool, optional
-            The torque is in inertial axes (rotated at every stage), else body axes.
-
-        Returns
-        -------
-        tuple of 7 float
-            The state after ``steps * dt`` s.
-
-        """
-        step = self.step
-        state = tuple(float(v) for v in state)
-        torque = tuple(float(v) for v in torque)
-        for _ in range(steps):
-            state = step(state, dt, torque, torque_inertial)
-        return state
+        return abs(math.sqrt(self._norm_square[0]) - 1.0)
 
     def __repr__(self):
-        """Return ``Stepper('rk4', Inertia...)``."""
-        return 'Stepper(%r, %r)' % (self.name, self.inertia)
+        """Return ``Stepper('rk4', model)``."""
+        return 'Stepper(%r, %r)' % (self.name, self.model)
 
 
-def make_stepper(name, inertia):
+def make_stepper(name, model):
     """
-    Build a stepper for the method ``name`` and the given inertia tensor.
+    Build a stepper for the method ``name`` and ``model``.
 
     Parameters
     ----------
     name : str
         A key of :data:`INTEGRATORS`.
-    inertia : Inertia or sequence of float
-        An :class:`~attitude_sim.core.dynamics.Inertia` or values for ``Inertia.from_values``.
+    model : object
+        ``size``, ``derivative(t, state, inputs)`` and ``manifold`` (e.g. an
+        :class:`~attitude_sim.core.dynamics.AttitudeModel`).
 
     Returns
     -------
@@ -699,13 +674,10 @@ def make_stepper(name, inertia):
     Raises
     ------
     ValueError
-        For an unknown name (the message lists the valid ones) or invalid inertia
-        (:class:`~attitude_sim.core.dynamics.InertiaError`).
+        For an unknown name (the message lists the valid ones).
 
     """
     if name not in INTEGRATORS:
         raise ValueError('unknown integrator %r; valid: %s' % (
             name, ', '.join('%r (%s)' % (k, v.description) for k, v in INTEGRATORS.items())))
-    if not isinstance(inertia, Inertia):
-        inertia = Inertia.from_values(inertia)
-    return Stepper(INTEGRATORS[name], inertia)
+    return Stepper(INTEGRATORS[name], model)

@@ -23,16 +23,32 @@ Time is an integer count of nanoseconds, never a running float sum:
 Torque commands are a zero-order hold: a command given at simulation time ``t`` acts from the
 next step that starts at or after ``t``. A command older than ``torque_timeout_ns`` is treated
 as zero; ``max_torque`` clips each component of the command in the frame it was given in.
+
+When the state can no longer be integrated honestly the simulator *halts* instead of raising:
+before the first step and after every step it checks ``|w| dt`` against the method's stability
+limit (:attr:`~attitude_sim.core.integrators.IntegratorMethod.stability_limit`) and the new
+state for non-finite values. On a failure it keeps the last valid state, stops integrating
+(:attr:`AttitudeSimulator.halted`, with a sentence in :attr:`AttitudeSimulator.halt_reason`;
+:meth:`AttitudeSimulator.advance` then returns no samples) until :meth:`AttitudeSimulator.reset`.
+Below that, :attr:`AttitudeSimulator.accuracy_warning` says when ``|w|`` passes the rate up to
+which the method keeps its accuracy promise
+(:meth:`~attitude_sim.core.integrators.IntegratorMethod.accurate_rate`: 1e-9 rad over 10
+minutes). :func:`startup_check` refuses, before a simulator exists, initial values that would
+halt at once.
 """
 
 from dataclasses import dataclass
 from fractions import Fraction
 import math
+from typing import NamedTuple
 
-from attitude_sim.core.integrators import make_stepper
-from attitude_sim.core.rotations import quaternion_rotate_vector, quaternion_to_euler
+from attitude_sim.core.dynamics import AttitudeModel, Inputs
+from attitude_sim.core.integrators import INTEGRATORS, make_stepper
+from attitude_sim.core.rotations import quaternion_to_euler
+from attitude_sim.core.torques import InertialTorque
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
+_ZERO = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -71,23 +87,101 @@ class SimulatorConfig:
     max_torque: float = 0.0
 
 
-@dataclass(frozen=True)
-class Sample:
-    """
-    One published state and the quantities derived from it.
+class Euler321(NamedTuple):
+    """3-2-1 Euler angles in digit order (as the rotations API returns them), rad."""
 
-    ``euler_321`` is ``(roll, pitch, yaw)`` in rad (the topic order x, y, z); ``gimbal_lock``
-    says the pitch is at +-90 deg, where roll is reported as 0 and yaw carries the rotation.
+    yaw: float
+    pitch: float
+    roll: float
+
+
+class Sample(NamedTuple):
+    """
+    One published state and the quantities derived from it (immutable).
+
+    Attributes
+    ----------
+    time_ns : int
+        Simulation time, ns.
+    quaternion : tuple of 4 float
+        ``(x, y, z, w)``, body in inertial, unit norm.
+    body_rates : tuple of 3 float
+        ``w``, rad/s, body axes.
+    euler : Euler321
+        ``(yaw, pitch, roll)``, rad; at gimbal lock roll is 0 and yaw carries the rotation.
+    gimbal_lock : bool
+        Pitch at +-90 deg.
+    angular_momentum : tuple of 3 float
+        Total inertial angular momentum ``H_I``, N m s.
+    kinetic_energy : float
+        J.
+    quaternion_norm_error : float
+        ``| |q| - 1 |`` the last step left before renormalisation.
+    accuracy_exceeded : bool
+        ``|w|`` beyond the rate at which the integrator keeps its accuracy promise.
+
     """
 
     time_ns: int
     quaternion: tuple
     body_rates: tuple
-    euler_321: tuple
+    euler: Euler321
     gimbal_lock: bool
     angular_momentum: tuple
     kinetic_energy: float
-    quaternion_norm_error: float  # | |q| - 1 | the last step left before renormalisation
+    quaternion_norm_error: float
+    accuracy_exceeded: bool
+
+
+class RateLimits(NamedTuple):
+    """Body rates (rad/s) a method can integrate at a step: stable, and as accurate as promised."""
+
+    stable: float
+    accurate: float
+
+
+def rate_limits(integrator, step_ns):
+    """
+    Return the :class:`RateLimits` of ``integrator`` at a step of ``step_ns`` ns.
+
+    ``stable = stability_limit / dt`` (beyond it the simulator halts) and ``accurate`` from
+    :meth:`~attitude_sim.core.integrators.IntegratorMethod.accurate_rate` (beyond it it warns).
+    """
+    method = INTEGRATORS[integrator]
+    dt = step_ns / NANOSECONDS_PER_SECOND
+    return RateLimits(method.stability_limit / dt, method.accurate_rate(dt))
+
+
+def startup_check(config):
+    """
+    Check that the initial state of ``config`` can be integrated.
+
+    Returns
+    -------
+    error : str or None
+        Why the simulator would halt at once (initial rates beyond the stability limit), in
+        one sentence naming the values; None when it can start.
+    warning : str or None
+        Initial rates beyond the accuracy promise; None when within it.
+
+    """
+    limits = rate_limits(config.integrator, config.integration_step_ns)
+    rate = math.sqrt(sum(float(v) * float(v) for v in config.initial_body_rates))
+    dt_text = _seconds_text(config.integration_step_ns)
+    if not rate <= limits.stable:
+        return ('initial body rates |w| = %.6g rad/s cannot be integrated with %s at %s: the '
+                'stability limit is %.6g rad/s (|w| dt <= %.3g); use a shorter '
+                'integration_step' % (rate, config.integrator, dt_text, limits.stable,
+                                      INTEGRATORS[config.integrator].stability_limit)), None
+    if rate > limits.accurate:
+        return None, ('initial body rates |w| = %.6g rad/s exceed %.6g rad/s, up to which %s at '
+                      '%s holds the attitude to 1e-9 rad over 10 minutes' % (
+                          rate, limits.accurate, config.integrator, dt_text))
+    return None, None
+
+
+def _seconds_text(nanoseconds):
+    return '%g s' % (nanoseconds / NANOSECONDS_PER_SECOND)
 
 
 class AttitudeSimulator:
@@ -95,11 +189,20 @@ class AttitudeSimulator:
 
     def __init__(self, config):
         self._config = config
-        self._stepper = make_stepper(config.integrator, config.inertia)
-        self._inertia_rows = tuple(tuple(float(v) for v in row) for row in config.inertia.tensor)
         self._step_ns = int(config.integration_step_ns)
         if self._step_ns <= 0:
             raise ValueError('integration_step_ns must be a positive integer')
+        model = AttitudeModel(config.inertia)
+        self._model = model
+        # One stepper per command frame: the inertial command is a torque term of the model,
+        # evaluated only while such a command is in force.
+        self._steppers = (make_stepper(config.integrator, model),
+                          make_stepper(config.integrator, model.with_torques(InertialTorque())))
+        self._limits = rate_limits(config.integrator, self._step_ns)
+        self._stable_rate_square = self._limits.stable ** 2
+        self._accurate_rate_square = self._limits.accurate ** 2
+        self._inputs = Inputs()
+        self._last_stepper = self._steppers[0]
         self._torque_timeout_ns = int(config.torque_timeout_ns)
         self._max_torque = float(config.max_torque)
         self._publish_rate = self._checked_rate(config.publish_rate)
@@ -107,7 +210,7 @@ class AttitudeSimulator:
 
     # -- state -----------------------------------------------------------------------------
     def reset(self):
-        """Return to the initial state at t = 0 and forget the torque command."""
+        """Return to the initial state at t = 0, forget the torque command, clear a halt."""
         self._state = tuple(float(v) for v in self._config.initial_quaternion) + \
             tuple(float(v) for v in self._config.initial_body_rates)
         self._time_ns = 0
@@ -115,6 +218,9 @@ class AttitudeSimulator:
         self._last_sample_ns = -1
         self._schedule_sample(0)
         self.clear_torque_command()
+        self._halt_reason = None
+        self._accuracy_exceeded = False
+        self._check(self._state, 'the initial state')
 
     @property
     def time_ns(self):
@@ -135,6 +241,37 @@ class AttitudeSimulator:
     def integration_step_ns(self):
         """Return the fixed step, ns."""
         return self._step_ns
+
+    @property
+    def model(self):
+        """Return the :class:`~attitude_sim.core.dynamics.AttitudeModel` being integrated."""
+        return self._model
+
+    @property
+    def rate_limits(self):
+        """:class:`RateLimits` (rad/s) of the method at the grid step."""
+        return self._limits
+
+    @property
+    def halted(self):
+        """Say whether the state could no longer be integrated honestly (until :meth:`reset`)."""
+        return self._halt_reason is not None
+
+    @property
+    def halt_reason(self):
+        """Why the simulator halted, one sentence with the time and the values; else None."""
+        return self._halt_reason
+
+    @property
+    def accuracy_warning(self):
+        """While ``|w|`` exceeds the method's accurate rate: a sentence saying so; else None."""
+        if not self._accuracy_exceeded:
+            return None
+        wx, wy, wz = self._state[4:7]
+        return ('|w| = %.6g rad/s exceeds %.6g rad/s, up to which %s at %s holds the attitude '
+                'to 1e-9 rad over 10 minutes' % (
+                    math.sqrt(wx * wx + wy * wy + wz * wz), self._limits.accurate,
+                    self._config.integrator, _seconds_text(self._step_ns)))
 
     # -- run-time settings -------------------------------------------------------------------
     def set_publish_rate(self, publish_rate):
@@ -162,6 +299,7 @@ class AttitudeSimulator:
             self._max_torque = float(max_torque)
         if torque_timeout_ns is not None:
             self._torque_timeout_ns = int(torque_timeout_ns)
+        self._saturate()
 
     def set_torque_command(self, torque, inertial=False):
         """
@@ -176,22 +314,26 @@ class AttitudeSimulator:
         self._torque = values
         self._torque_inertial = bool(inertial)
         self._torque_received_ns = self._time_ns
+        self._saturate()
 
     def clear_torque_command(self):
         """Apply zero torque from the next step."""
-        self._torque = (0.0, 0.0, 0.0)
+        self._torque = _ZERO
         self._torque_inertial = False
         self._torque_received_ns = 0
+        self._saturate()
+
+    def _saturate(self):
+        limit = self._max_torque
+        self._limited_torque = self._torque if limit <= 0.0 else tuple(
+            min(limit, max(-limit, v)) for v in self._torque)
 
     def applied_torque(self):
         """``(torque, inertial)`` the next step will apply, after timeout and saturation."""
         timeout = self._torque_timeout_ns
         if timeout and self._time_ns - self._torque_received_ns > timeout:
-            return (0.0, 0.0, 0.0), False
-        limit = self._max_torque
-        if limit > 0.0:
-            return tuple(min(limit, max(-limit, v)) for v in self._torque), self._torque_inertial
-        return self._torque, self._torque_inertial
+            return _ZERO, False
+        return self._limited_torque, self._torque_inertial
 
     # -- time --------------------------------------------------------------------------------
     def sample_time_ns(self, index):
@@ -220,51 +362,103 @@ class AttitudeSimulator:
 
         The state only moves to grid points and sample instants, so ``time_ns`` may stay a
         little short of ``until_ns``. A sample due at the current time (t = 0 on the first call,
-        or after a reset) is produced without stepping.
+        or after a reset) is produced without stepping. Once :attr:`halted`, nothing moves and
+        no samples come (the samples produced before the halt in this call are returned).
         """
         samples = []
-        step_ns = self._step_ns
-        while True:
+        while self._halt_reason is None:
             sample_ns = self._next_sample_ns
             if sample_ns == self._time_ns:
                 samples.append(self.sample())
                 self._last_sample_ns = sample_ns
                 self._schedule_sample(self._next_sample_index + 1)
                 continue
-            target_ns = min((self._time_ns // step_ns + 1) * step_ns, sample_ns)
-            if target_ns > until_ns:
-                return samples
-            self._step_to(target_ns)
+            if sample_ns <= until_ns:
+                self._integrate(sample_ns)
+                continue
+            last_grid_ns = until_ns - until_ns % self._step_ns
+            if last_grid_ns > self._time_ns:
+                self._integrate(last_grid_ns)
+            break
+        return samples
 
     def advance_to_next_sample(self):
-        """Integrate to the next sample instant and return that sample."""
+        """Integrate to the next sample instant and return that sample (None once halted)."""
         samples = self.advance(self.next_sample_ns)
-        return samples[-1]
+        return samples[-1] if samples else None
 
-    def _step_to(self, target_ns):
+    def _integrate(self, end_ns):
+        """Step along the grid to ``end_ns`` (a grid point, or a sample instant off it)."""
+        step_ns = self._step_ns
+        stable_square = self._stable_rate_square
+        time_ns, state, steps = self._time_ns, self._state, self._steps_taken
         torque, inertial = self.applied_torque()
-        dt = (target_ns - self._time_ns) / NANOSECONDS_PER_SECOND
-        self._state = self._stepper.step(self._state, dt, torque, inertial)
-        self._time_ns = target_ns
-        self._steps_taken += 1
+        inputs = self._inputs
+        if inertial:
+            inputs.torque, inputs.torque_inertial = _ZERO, torque
+        else:
+            inputs.torque = torque
+        step = self._steppers[inertial].step
+        # The command lapses for the steps that start after this (the timeout).
+        expiry_ns = self._torque_received_ns + self._torque_timeout_ns \
+            if self._torque_timeout_ns and torque is not _ZERO else end_ns
+        rate_square = 0.0
+        while time_ns < end_ns:
+            if time_ns > expiry_ns:
+                inputs.torque, inertial, expiry_ns = _ZERO, False, end_ns
+                step = self._steppers[0].step
+            target_ns = min(time_ns - time_ns % step_ns + step_ns, end_ns)
+            new = step(time_ns / NANOSECONDS_PER_SECOND, state,
+                       (target_ns - time_ns) / NANOSECONDS_PER_SECOND, inputs)
+            wx, wy, wz = new[4:7]
+            rate_square = wx * wx + wy * wy + wz * wz
+            if not (rate_square <= stable_square and math.isfinite(sum(new))):
+                self._halt('the step to t = %s' % _seconds_text(target_ns), new, time_ns)
+                break
+            state, time_ns, steps = new, target_ns, steps + 1
+        self._time_ns, self._state, self._steps_taken = time_ns, state, steps
+        self._last_stepper = self._steppers[inertial]
+        self._accuracy_exceeded = rate_square > self._accurate_rate_square
+
+    def _check(self, state, what):
+        """Return whether ``state`` can be integrated further; else halt, saying why."""
+        wx, wy, wz = state[4:7]
+        rate_square = wx * wx + wy * wy + wz * wz
+        if rate_square <= self._stable_rate_square and math.isfinite(sum(state)):
+            self._accuracy_exceeded = rate_square > self._accurate_rate_square
+            return True
+        self._halt(what, state, self._time_ns)
+        return False
+
+    def _halt(self, what, state, kept_ns):
+        """Halt: ``what`` (the initial state, a step) gave ``state``; keep the one at kept_ns."""
+        wx, wy, wz = state[4:7]
+        if not math.isfinite(sum(state)):
+            problem = 'gave non-finite values %r' % (state,)
+        else:
+            problem = ('reached |w| = %.6g rad/s, beyond %.6g rad/s, the stability limit of %s '
+                       'at %s (|w| dt <= %.3g)' % (
+                           math.sqrt(wx * wx + wy * wy + wz * wz), self._limits.stable,
+                           self._config.integrator, _seconds_text(self._step_ns),
+                           INTEGRATORS[self._config.integrator].stability_limit))
+        at = _seconds_text(kept_ns)
+        self._halt_reason = ('halted at t = %s: %s %s; the state at t = %s is kept (reset to '
+                             'start again)' % (at, what, problem, at))
 
     # -- outputs -----------------------------------------------------------------------------
     def sample(self):
         """Return the current state as a :class:`Sample` with its derived quantities."""
         state = self._state
-        q, omega = state[:4], state[4:]
+        q = state[:4]
         (yaw, pitch, roll), gimbal_lock = quaternion_to_euler(q, '321', return_singular=True)
-        # H_B = I w and T = w . H_B / 2 on floats: numpy would cost more than the sample.
-        wx, wy, wz = omega
-        body_momentum = tuple(a * wx + b * wy + c * wz for a, b, c in self._inertia_rows)
         return Sample(
             time_ns=self._time_ns,
             quaternion=q,
-            body_rates=omega,
-            euler_321=(float(roll), float(pitch), float(yaw)),
+            body_rates=state[4:7],
+            euler=Euler321(float(yaw), float(pitch), float(roll)),
             gimbal_lock=bool(gimbal_lock),
-            angular_momentum=tuple(quaternion_rotate_vector(q, body_momentum).tolist()),
-            kinetic_energy=0.5 * (wx * body_momentum[0] + wy * body_momentum[1] +
-                                  wz * body_momentum[2]),
-            quaternion_norm_error=self._stepper.norm_error,
+            angular_momentum=self._model.angular_momentum_inertial(state),
+            kinetic_energy=self._model.kinetic_energy(state),
+            quaternion_norm_error=self._last_stepper.norm_error,
+            accuracy_exceeded=self._accuracy_exceeded,
         )

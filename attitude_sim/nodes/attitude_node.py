@@ -258,7 +258,7 @@ class AttitudeNode(Node):
         stamp = stamp_from_nanoseconds(sample.time_ns, self._msg_quaternion.header.stamp)
         set_quaternion(self._msg_quaternion.quaternion, sample.quaternion)
         self._pub_quaternion.publish(self._msg_quaternion)
-        for message, publisher, values in ((self._msg_euler, self._pub_euler, sample.euler_321),
+        for message, publisher, values in ((self._msg_euler, self._pub_euler, sample.euler[::-1]),
                                            (self._msg_rates, self._pub_rates, sample.body_rates),
                                            (self._msg_momentum, self._pub_momentum,
                                             sample.angular_momentum)):
