@@ -20,9 +20,9 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ROOT, ros_context, spin_until,
-                         stamp_ns, start_executable, stop)
+                         stamp_ns, start_executable, stop, TRACEBACK)
 from sensor_msgs.msg import Imu
-from std_srvs.srv import SetBool
+from std_srvs.srv import SetBool, Trigger
 
 PARAMS_FILE = ROOT / 'install' / 'attitude_sim' / 'share' / 'attitude_sim' / 'config' / \
     'attitude_sim.yaml'
@@ -57,6 +57,9 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
     (['-p', 'real_time_factor:=1e-200'], '1e-200 is outside 0, or [0.001, 10000]'),
     (['-p', 'publish_rate:=1e-200'], '1e-200 is outside [0.001, 10000]'),
     (['-p', 'inertia:=[1.0, 1.0, 5.0]'], "attitude_node: parameter 'inertia': inertia is not "),
+    (['-p', 'initial_body_rates:=[3000.0, 2000.0, 1000.0]'],
+     "parameter 'initial_body_rates': initial body rates |w| = 3741.66 rad/s cannot be "
+     'integrated with rk4 at 0.001 s'),
 ])
 def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
     process = start_executable('attitude_node', *arguments)
@@ -366,3 +369,48 @@ def achieved(diagnostics):
     values = {kv.key: kv.value for kv in diagnostics.status[0].values}
     text = values.get('real_time_factor_achieved', 'n/a')
     return None if text == 'n/a' else float(text)
+
+
+@pytest.mark.parametrize('torque, frame', [((1e3, 0.0, 0.0), 'world'), ((1e60, 0.0, 0.0), 'body')])
+def test_a_state_that_cannot_be_integrated_halts_loudly_and_reset_recovers(torque, frame):
+    # It used to die with a ZeroDivisionError or "q has non-finite entries" within seconds.
+    process = start_executable('attitude_node', '-p', 'real_time_factor:=0.0',
+                               '-p', 'publish_clock:=true')
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, {'/diagnostics': DiagnosticArray})
+            publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
+            reset = probe.create_client(Trigger, '/attitude_dynamics/reset')
+            spin_until(executor, lambda: publisher.get_subscription_count() > 0 and
+                       reset.service_is_ready(), DEADLINE_S, 'the node')
+            command = Vector3Stamped()
+            command.header.frame_id = frame
+            command.vector.x, command.vector.y, command.vector.z = torque
+            publisher.publish(command)
+
+            def statuses():
+                return [m.status[0] for m in got.messages['/diagnostics']]
+
+            spin_until(executor, lambda: any(s.level == DiagnosticStatus.ERROR
+                                             for s in statuses()), DEADLINE_S, 'an ERROR')
+            halted = [s for s in statuses() if s.level == DiagnosticStatus.ERROR][0]
+            assert halted.message.startswith('halted at t = ') and 'reset' in halted.message
+            assert {kv.key: kv.value for kv in halted.values}['halted'] == 'true'
+            # It says so again while halted, and lives on.
+            count = len(statuses())
+            spin_until(executor, lambda: len(statuses()) > count, DEADLINE_S, 'a repeat')
+            assert process.poll() is None
+            # Zero torque and a reset: integrating again from t = 0.
+            command.vector.x = 0.0
+            publisher.publish(command)
+            future = reset.call_async(Trigger.Request())
+            spin_until(executor, future.done, DEADLINE_S, 'reset')
+            count = len(statuses())
+            spin_until(executor, lambda: any(s.level == DiagnosticStatus.OK
+                                             for s in statuses()[count:]), DEADLINE_S, 'OK')
+    finally:
+        returncode, _, err = stop(process)
+    assert returncode == 0 and TRACEBACK not in err, err
+    assert '[ERROR]' in err and 'halted at t = ' in err

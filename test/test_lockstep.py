@@ -7,8 +7,6 @@ The truth is the pure simulator fed the same commands at the same samples (and, 
 the ROS-free control law): in lockstep the node's trajectory must equal it to the bit.
 """
 
-import time
-
 from attitude_sim.core.control import SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
@@ -271,42 +269,51 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
     assert len(quiet) <= timeouts <= len(quiet) + 3
 
 
+def unique_by_stamp(messages, value):
+    """Messages by stamp, first arrival kept; a repeat (lockstep waiting) must be identical."""
+    kept = {}
+    for message in messages:
+        first = kept.setdefault(stamp_ns(message), message)
+        assert value(first) == value(message), stamp_ns(message)
+    return [kept[stamp] for stamp in sorted(kept)]
+
+
 def test_installed_plant_and_controller_close_the_loop_in_lockstep():
     # In a namespace of their own: endpoints of the in-process nodes of earlier tests may
-    # linger in this process's view of the graph and would make the counts below lie.
+    # linger in this process's view of the graph. Waiting for ever: should the controller's
+    # side of the match complete only after the first sample (not observable from here), the
+    # plant repeats that sample after a second, so no answer is ever missing.
     samples, rate, ns = 200, 50.0, '/lockstep_loop'
     plant = start_executable('attitude_node', '-r', f'__ns:={ns}', *(
         arg for name, value in plant_settings(
-            rate, sim_time_limit=(samples - 1) / rate, start_paused=True).items()
+            rate, sim_time_limit=(samples - 1) / rate, start_paused=True,
+            lockstep_timeout=0.0).items()
         for arg in ('-p', f'{name}:={value}')))
     controller = start_executable(
         'slew_controller', '-r', f'__ns:={ns}', '-p', f'inertia:={MOMENTS}',
         '-p', f'target_euler_321:={TARGET_321}', '-p', 'use_sim_time:=true',
         *(a for k, v in GAINS.items() for a in ('-p', f'{k}:={v}')))
+    quaternions, torques = f'{ns}/attitude/quaternion', f'{ns}/torque'
     try:
         with ros_context() as (context, executor):
             probe = rclpy.create_node('probe', context=context)
             executor.add_node(probe)
-            got = Collector(probe, {f'{ns}/attitude/quaternion': QuaternionStamped,
-                                    f'{ns}/torque': Vector3Stamped})
+            got = Collector(probe, {quaternions: QuaternionStamped, torques: Vector3Stamped})
             pause = probe.create_client(SetBool, f'{ns}/attitude_dynamics/pause')
             spin_until(executor, lambda: pause.service_is_ready() and
-                       probe.count_subscribers(f'{ns}/attitude/quaternion') >= 2 and
-                       probe.count_subscribers(f'{ns}/torque') >= 2 and
+                       probe.count_subscribers(quaternions) >= 2 and
+                       probe.count_subscribers(torques) >= 2 and
                        all(s.get_publisher_count() > 0 for s in probe.subscriptions),
                        DEADLINE_S, 'plant and controller')
-            # The plant's and controller's own sides of those matches complete in the same
-            # discovery exchange, not observable from here: a margin.
-            time.sleep(0.5)
             pause.call_async(SetBool.Request(data=False))
-            spin_until(executor, lambda: got.count(f'{ns}/attitude/quaternion') >= samples and
-                       got.count(f'{ns}/torque') >= samples, DEADLINE_S,
-                       f'{samples} answered samples')
+            spin_until(executor, lambda: len({stamp_ns(m) for m in got.messages[torques]})
+                       >= samples, DEADLINE_S, f'{samples} answered samples')
     finally:
         results = [stop(process) for process in (plant, controller)]
     for returncode, _, err in results:
         assert_clean_exit(returncode, err)
     truth = closed_loop_truth(rate, samples)
-    assert [stamp_ns(m) for m in got.messages[f'{ns}/torque']] == [s.time_ns for s in truth]
-    assert [quaternion(m) for m in got.messages[f'{ns}/attitude/quaternion']] == \
-        [state.quaternion for state in truth]
+    answers = unique_by_stamp(got.messages[torques], vector)
+    states = unique_by_stamp(got.messages[quaternions], quaternion)
+    assert [stamp_ns(m) for m in answers] == [s.time_ns for s in truth]
+    assert [quaternion(m) for m in states] == [state.quaternion for state in truth]

@@ -128,8 +128,8 @@ def test_attitude_error_is_the_eigen_axis_rotation_vector_up_to_pi():
     assert np.array_equal(attitude_error((0, 0, 0, 1), (0, 0, 0, -1)), np.zeros(3))
 
 
-def targets(quaternion, euler_321):
-    return target_from({'target_quaternion': quaternion, 'target_euler_321': euler_321})
+def targets(quaternion, roll_pitch_yaw):
+    return target_from({'target_quaternion': quaternion, 'target_euler_321': roll_pitch_yaw})
 
 
 def test_target_parameters_follow_the_either_or_rule():

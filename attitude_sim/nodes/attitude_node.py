@@ -50,6 +50,8 @@ BURST_BUDGET_S = 0.002
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
 WARN_THROTTLE_S = 2.0
+# A halted plant repeats its ERROR log and diagnostics this often (wall s).
+HALT_REPORT_PERIOD_S = 1.0
 # Lockstep waiting for ever repeats the sample it waits for this often (wall s).
 LOCKSTEP_REPEAT_PERIOD_S = 1.0
 
@@ -184,7 +186,9 @@ class AttitudeNode(Node):
             wall_ns = self._steady.now().nanoseconds
         pacer.account(self._steady.now().nanoseconds, start_ns, simulator.time_ns,
                       simulator.integration_step_ns)
-        if blocked:
+        if simulator.halted:
+            self._report_halt()
+        elif blocked:
             self._timer.cancel()  # nothing to do until something ends the block
             if blocked == 'waiting':
                 self._timeout_timer.reset()
@@ -192,6 +196,13 @@ class AttitudeNode(Node):
                 self.get_logger().info(
                     f'paused at t = {simulator.time_ns * 1e-9:.9f} s: sim_time_limit reached',
                     throttle_duration_sec=WARN_THROTTLE_S)
+
+    def _report_halt(self):
+        """Say loudly that the state can no longer be integrated; repeat it once a second."""
+        self.get_logger().error(f'{self._simulator.halt_reason}',
+                                throttle_duration_sec=HALT_REPORT_PERIOD_S)
+        self._publish_diagnostics(self._simulator.sample())
+        self._timer.timer_period_ns = int(HALT_REPORT_PERIOD_S * NANOSECONDS_PER_SECOND)
 
     def _on_timer(self):
         self._integrate()
@@ -254,7 +265,7 @@ class AttitudeNode(Node):
         self._run.reset()
         self._torque_order.forget()
         self._next_diagnostics_ns = 0
-        self._restart_pacing()
+        self._set_pace(self._pacer.real_time_factor)  # also ends a halt's slow report timer
         response.success = True
         response.message = 'reset to the initial state at t = 0'
         return response
@@ -292,6 +303,9 @@ class AttitudeNode(Node):
             for answer in self._step_answers:
                 answer.set_result(f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
             self._step_answers.clear()
+        if sample.accuracy_exceeded:
+            self.get_logger().warning(self._simulator.accuracy_warning,
+                                      throttle_duration_sec=10.0)
         if sample.gimbal_lock and not self._gimbal_lock_reported:
             self.get_logger().warning(
                 f'gimbal lock at t = {sample.time_ns * 1e-9:.3f} s: pitch is +-90 deg, roll '
@@ -303,7 +317,7 @@ class AttitudeNode(Node):
                 NANOSECONDS_PER_SECOND
 
     def _publish_diagnostics(self, sample):
-        pacer = self._pacer
+        simulator, pacer = self._simulator, self._pacer
         achieved = pacer.achieved_factor
         level, message = 'OK', 'integrating'
         if sample.gimbal_lock:
@@ -312,17 +326,23 @@ class AttitudeNode(Node):
             level, message = 'WARN', (
                 f'cannot keep real_time_factor {pacer.real_time_factor:g}: achieved '
                 f'{achieved:.3g}' if achieved is not None else 'falling behind the pace')
+        if sample.accuracy_exceeded:
+            level, message = 'WARN', simulator.accuracy_warning or 'accuracy exceeded'
+        if simulator.halted:
+            level, message = 'ERROR', simulator.halt_reason
         values = [
             ('simulation_time_s', f'{sample.time_ns * 1e-9:.9f}'),
             ('kinetic_energy_J', repr(sample.kinetic_energy)),
             ('angular_momentum_norm_Nms', repr(math.hypot(*sample.angular_momentum))),
             ('quaternion_norm_error', repr(sample.quaternion_norm_error)),
-            ('steps_taken', str(self._simulator.steps_taken)),
+            ('steps_taken', str(simulator.steps_taken)),
             ('steps_late', str(pacer.steps_late)),
             ('real_time_factor_requested', f'{pacer.real_time_factor:g}'),
             ('real_time_factor_achieved', 'n/a' if achieved is None else f'{achieved:.4g}'),
             ('pace_dropped_s', f'{pacer.dropped_ns * 1e-9:.9f}'),
             ('gimbal_lock', str(sample.gimbal_lock).lower()),
+            ('accuracy_exceeded', str(sample.accuracy_exceeded).lower()),
+            ('halted', str(simulator.halted).lower()),
             ('torque_commands_rejected', str(self._rejected_commands)),
             ('torque_commands_stale', str(self._torque_order.stale)),
         ]

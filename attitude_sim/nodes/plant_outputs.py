@@ -71,8 +71,9 @@ class SampleOutputs:
         stamp = stamp_from_nanoseconds(sample.time_ns, self._quaternion.header.stamp)
         set_quaternion(self._quaternion.quaternion, sample.quaternion)
         self._pub_quaternion.publish(self._quaternion)
+        euler = sample.euler  # (yaw, pitch, roll): the topic's x, y, z is the reverse
         for message, publisher, values in (
-                (self._euler, self._pub_euler, sample.euler_321),
+                (self._euler, self._pub_euler, (euler.roll, euler.pitch, euler.yaw)),
                 (self._rates, self._pub_rates, sample.body_rates),
                 (self._momentum, self._pub_momentum, sample.angular_momentum)):
             message.header.stamp = stamp

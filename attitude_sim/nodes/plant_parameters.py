@@ -16,7 +16,7 @@ from attitude_sim.core.integrators import (DEFAULT_INTEGRATION_STEP, DEFAULT_INT
                                            INTEGRATORS)
 from attitude_sim.core.rotations import (euler_to_quaternion, quaternion_angle_between,
                                          quaternion_normalize)
-from attitude_sim.core.simulator import NANOSECONDS_PER_SECOND, SimulatorConfig
+from attitude_sim.core.simulator import NANOSECONDS_PER_SECOND, SimulatorConfig, startup_check
 from attitude_sim.nodes.parameters import ParameterError, ParameterSpec, Range
 
 # Two initial attitudes given together must agree to this angle, rad.
@@ -119,12 +119,12 @@ PLANT_PARAMETERS = (
 )
 
 
-def attitude_from_parameters(quaternion, euler_321, names=('initial_quaternion',
-                                                           'initial_euler_321')):
+def attitude_from_parameters(quaternion, roll_pitch_yaw,
+                             names=('initial_quaternion', 'initial_euler_321')):
     """
     Return ``(quaternion, warnings)`` from an optional quaternion and optional 3-2-1 angles.
 
-    ``euler_321`` is ``(roll, pitch, yaw)``, the order of the parameters. Either may be None;
+    ``roll_pitch_yaw`` are 3-2-1 angles in the order of the parameters. Either may be None;
     both given must agree within :data:`INITIAL_ATTITUDE_AGREEMENT`; neither means the
     identity. ``names`` are the two parameters' names, for the messages.
     """
@@ -135,8 +135,8 @@ def attitude_from_parameters(quaternion, euler_321, names=('initial_quaternion',
         if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
             warnings.append(f'{names[0]} has norm {norm:.9g}; normalised')
         result = tuple(float(v) for v in quaternion_normalize(quaternion))
-    if euler_321 is not None:
-        roll, pitch, yaw = euler_321
+    if roll_pitch_yaw is not None:
+        roll, pitch, yaw = roll_pitch_yaw
         from_euler = tuple(float(v) for v in euler_to_quaternion((yaw, pitch, roll), '321'))
         if quaternion is not None:
             disagreement = float(quaternion_angle_between(result, from_euler))
@@ -161,7 +161,11 @@ def check_combination(values):
 
 
 def build_config(values):
-    """Return ``(SimulatorConfig, warnings)`` from validated, mutually consistent values."""
+    """
+    Return ``(SimulatorConfig, warnings)`` from validated, mutually consistent values.
+
+    Refuses initial body rates that the integrator cannot integrate at the step.
+    """
     quaternion, warnings = attitude_from_parameters(values['initial_quaternion'],
                                                     values['initial_euler_321'])
     config = SimulatorConfig(
@@ -174,6 +178,11 @@ def build_config(values):
         torque_timeout_ns=seconds_to_nanoseconds(values['torque_timeout']),
         max_torque=values['max_torque'],
     )
+    error, warning = startup_check(config)
+    if error:
+        raise ParameterError('initial_body_rates', error)
+    if warning:
+        warnings.append(warning)
     return config, warnings
 
 
