@@ -88,6 +88,17 @@ def stamp_ns(message):
     return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
 
 
+def statuses(messages, name):
+    """The ``DiagnosticStatus`` entries named ``<node>: <name>`` in ``/diagnostics`` messages."""
+    return [status for message in messages for status in message.status
+            if status.name.endswith(f': {name}')]
+
+
+def status_values(status):
+    """Return a ``DiagnosticStatus``'s values as a dict."""
+    return {kv.key: kv.value for kv in status.values}
+
+
 def start_executable(name, *ros_args, env=None):
     """Start an installed executable (as ``ros2 run attitude_sim <name>`` would)."""
     command = [str(EXECUTABLES / name)]

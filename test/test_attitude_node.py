@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import Collector, DEADLINE_S, ros_context, spin_for, spin_until, stamp_ns
+from ros_harness import (Collector, DEADLINE_S, ros_context, spin_for, spin_until, stamp_ns,
+                         status_values, statuses)
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
@@ -95,8 +96,8 @@ def test_torque_free_outputs_agree_with_each_other_and_with_the_pure_simulator()
         assert np.allclose(momentum, Rotation.from_quat(q).apply(np.multiply(MOMENTS, rates)),
                            atol=1e-14)
         assert np.linalg.norm(momentum - momentum0) < 1e-12
-    energies = [float({v.key: v.value for v in m.status[0].values}['kinetic_energy_J'])
-                for m in got.messages['/diagnostics']]
+    energies = [float(status_values(status)['kinetic_energy_J'])
+                for status in statuses(got.messages['/diagnostics'], 'attitude plant')]
     assert len(energies) >= 3 and np.ptp(energies) < 1e-13
     imu = got.messages['attitude/imu'][0]
     assert imu.header.frame_id == 'body' and imu.linear_acceleration_covariance[0] == -1.0

@@ -20,7 +20,7 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ROOT, ros_context, spin_until,
-                         stamp_ns, start_executable, stop, TRACEBACK)
+                         stamp_ns, start_executable, status_values, statuses, stop, TRACEBACK)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
 
@@ -344,8 +344,8 @@ def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so
             parameters = AsyncParameterClient(probe, '/attitude_dynamics')
             spin_until(executor, lambda: pause.service_is_ready() and
                        parameters.services_are_ready(), DEADLINE_S, 'services')
-            spin_until(executor, lambda: any(achieved(m) for m in got.messages['/diagnostics']),
-                       30, 'an achieved factor in /diagnostics')
+            spin_until(executor, lambda: any(achieved(s) for s in pace(got)), DEADLINE_S,
+                       'an achieved factor in /diagnostics')
             for data in (True, False, True, False):
                 future = pause.call_async(SetBool.Request(data=data))
                 spin_until(executor, future.done, DEADLINE_S, f'pause {data}')
@@ -353,21 +353,23 @@ def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so
             future = parameters.set_parameters([Parameter('max_torque', value=0.5)])
             spin_until(executor, future.done, DEADLINE_S, 'set_parameters')
             assert future.result().results[0].successful
-            count = got.count('/diagnostics')
-            spin_until(executor, lambda: got.count('/diagnostics') > count,
-                       DEADLINE_S, 'diagnostics')
+            count = len(pace(got))
+            spin_until(executor, lambda: len(pace(got)) > count, DEADLINE_S, 'diagnostics')
     finally:
         returncode, _, err = stop(process)
-    status = got.messages['/diagnostics'][-1].status[0]
-    assert 0 < achieved(got.messages['/diagnostics'][-1]) < 10000
+    status = pace(got)[-1]
+    assert 0 < achieved(status) < 10000
     assert status.level == DiagnosticStatus.WARN and 'cannot keep real_time_factor' in \
         status.message
     assert_clean_exit(returncode, err)
 
 
-def achieved(diagnostics):
-    values = {kv.key: kv.value for kv in diagnostics.status[0].values}
-    text = values.get('real_time_factor_achieved', 'n/a')
+def pace(got):
+    return statuses(got.messages['/diagnostics'], 'pace and inputs')
+
+
+def achieved(status):
+    text = status_values(status).get('real_time_factor_achieved', 'n/a')
     return None if text == 'n/a' else float(text)
 
 
@@ -390,26 +392,27 @@ def test_a_state_that_cannot_be_integrated_halts_loudly_and_reset_recovers(torqu
             command.vector.x, command.vector.y, command.vector.z = torque
             publisher.publish(command)
 
-            def statuses():
-                return [m.status[0] for m in got.messages['/diagnostics']]
+            def plant_statuses():
+                return statuses(got.messages['/diagnostics'], 'attitude plant')
 
             spin_until(executor, lambda: any(s.level == DiagnosticStatus.ERROR
-                                             for s in statuses()), DEADLINE_S, 'an ERROR')
-            halted = [s for s in statuses() if s.level == DiagnosticStatus.ERROR][0]
+                                             for s in plant_statuses()), DEADLINE_S, 'an ERROR')
+            halted = [s for s in plant_statuses() if s.level == DiagnosticStatus.ERROR][0]
             assert halted.message.startswith('halted at t = ') and 'reset' in halted.message
-            assert {kv.key: kv.value for kv in halted.values}['halted'] == 'true'
+            assert status_values(halted)['halted'] == 'true'
             # It says so again while halted, and lives on.
-            count = len(statuses())
-            spin_until(executor, lambda: len(statuses()) > count, DEADLINE_S, 'a repeat')
+            count = len(plant_statuses())
+            spin_until(executor, lambda: len(plant_statuses()) > count, DEADLINE_S, 'a repeat')
             assert process.poll() is None
             # Zero torque and a reset: integrating again from t = 0.
             command.vector.x = 0.0
             publisher.publish(command)
             future = reset.call_async(Trigger.Request())
             spin_until(executor, future.done, DEADLINE_S, 'reset')
-            count = len(statuses())
+            count = len(plant_statuses())
             spin_until(executor, lambda: any(s.level == DiagnosticStatus.OK
-                                             for s in statuses()[count:]), DEADLINE_S, 'OK')
+                                             for s in plant_statuses()[count:]), DEADLINE_S,
+                       'OK')
     finally:
         returncode, _, err = stop(process)
     assert returncode == 0 and TRACEBACK not in err, err

@@ -3,9 +3,10 @@
 """
 The main job end to end: ``attitude_demo`` as installed, its bag and plot; the launch file.
 
-The demo runs once (module fixture) as a user runs it, a subprocess of the installed console
-script; its bag is then checked with ``rosbags`` and its final attitude against the target with
-scipy's ``Rotation`` (independent of the controller's own error).
+The demo runs twice (module fixture) as a user runs it, a subprocess of the installed console
+script; its bags are then checked with ``rosbags`` -- every sample answered, no gap, the two runs
+bit-identical -- and its final attitude against the target with scipy's ``Rotation``
+(independent of the controller's own error).
 """
 
 import ast
@@ -14,77 +15,103 @@ import math
 import os
 import re
 import subprocess
-import time
 
-from attitude_sim.tools.demo import SettlingMonitor
+from attitude_sim.tools.demo import last_sample_index, SettlingMonitor
 import pytest
-from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT
+from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT, statuses
+from rosbags.highlevel import AnyReader
 from scipy.spatial.transform import Rotation
 from test_recorder_plot import read_bag, stamp_of
 import yaml
 
-CI_LIMIT_S = 60.0
+RUN_LIMIT_S = 240.0  # the demo's own wall limit is 50 s; this only catches a hang
 TARGET_DEG = (30.0, -20.0, 60.0)  # the demo's default (roll, pitch, yaw)
-PERIOD_NS = 100_000_000  # the demo's 10 Hz
+PERIOD_NS = 20_000_000  # the configuration's 50 Hz
 SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
                  '/attitude/imu', '/attitude/angular_momentum', '/clock')
+# What the plant and the controller publish; with the converter's outputs, all deterministic.
+DETERMINISTIC_TOPICS = (*SAMPLE_TOPICS, '/torque', '/slew/error',
+                        '/attitude_converter/euler_out', '/attitude_converter/axis_angle_out')
 LAUNCH_FILE = ROOT / 'launch' / 'attitude_sim.launch.py'
 
 
 @pytest.fixture(scope='module')
-def demo(tmp_path_factory):
-    """Run the installed attitude_demo once; return (returncode, stdout, wall s, run dir)."""
-    output = tmp_path_factory.mktemp('demo')
-    start = time.monotonic()
-    result = subprocess.run([str(EXECUTABLES / 'attitude_demo'), '--output-dir', str(output)],
-                            capture_output=True, text=True, timeout=CI_LIMIT_S + 30,
-                            env={**os.environ, **INSTALL_ENV})
-    wall_s = time.monotonic() - start
-    runs = list(output.glob('demo_*'))
-    assert len(runs) == 1, result.stdout + result.stderr
-    return result, wall_s, runs[0]
+def demos(tmp_path_factory):
+    """Run the installed attitude_demo twice; return [(completed process, run dir), ...]."""
+    runs = []
+    for number in range(2):
+        output = tmp_path_factory.mktemp(f'demo{number}')
+        result = subprocess.run([str(EXECUTABLES / 'attitude_demo'), '--output-dir',
+                                 str(output)], capture_output=True, text=True,
+                                timeout=RUN_LIMIT_S, env={**os.environ, **INSTALL_ENV})
+        directories = list(output.glob('demo_*'))
+        assert len(directories) == 1, result.stdout + result.stderr
+        runs.append((result, directories[0]))
+    return runs
 
 
-def test_demo_settles_in_ci_time_and_says_where_everything_is(demo):
-    result, wall_s, run_dir = demo
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert wall_s < CI_LIMIT_S
-    report = result.stdout
-    settled = re.search(r'settled at t = ([0-9.]+) s \(simulation time\); final pointing '
-                        r'error ([0-9.]+) deg', report)
-    assert settled, report
-    assert 0.0 < float(settled.group(1)) < 120.0 and float(settled.group(2)) < 0.1
-    assert f'bag:  {run_dir / "bag"}' in report and f'plot: {run_dir / "plot.png"}' in report
-    png = (run_dir / 'plot.png').read_bytes()
-    assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 50_000
+def raw_messages(bag):
+    """Return ``{topic: [serialized bytes, ...]}`` of a bag, in log order."""
+    messages = {}
+    with AnyReader([bag]) as reader:
+        for connection, _, raw in reader.messages():
+            messages.setdefault(connection.topic, []).append(bytes(raw))
+    return messages
 
 
-def test_demo_bag_holds_every_plant_topic_without_a_gap(demo):
-    _, _, run_dir = demo
+def test_demo_settles_and_says_where_everything_is(demos):
+    for result, run_dir in demos:
+        assert result.returncode == 0, result.stdout + result.stderr
+        report = result.stdout
+        settled = re.search(r'settled at t = ([0-9.]+) s \(simulation time\); final pointing '
+                            r'error ([0-9.]+) deg', report)
+        assert settled, report
+        assert 0.0 < float(settled.group(1)) < 120.0 and float(settled.group(2)) < 0.1
+        assert f'bag:  {run_dir / "bag"}' in report and f'plot: {run_dir / "plot.png"}' in report
+        png = (run_dir / 'plot.png').read_bytes()
+        assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 50_000
+
+
+def test_demo_bag_holds_every_sample_answered_without_a_gap(demos):
+    _, run_dir = demos[0]
     bag = run_dir / 'bag'
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert metadata['storage_identifier'] == 'mcap'
     messages = read_bag(bag)
-    assert {'/diagnostics', '/torque', '/slew/error', *SAMPLE_TOPICS} <= set(messages)
+    assert {'/diagnostics', *DETERMINISTIC_TOPICS} <= set(messages)
     n = len(messages['/attitude/quaternion'])
     last_s = (n - 1) * PERIOD_NS * 1e-9
     assert last_s > 30.0  # a slew, not a stub
-    for topic in SAMPLE_TOPICS:
-        # Every sample from t = 0, exactly one publish period apart: counts = run length.
+    # The run stopped at the end of a 5 s stretch: the last sample at or before it.
+    assert n == last_sample_index(round(math.ceil(last_s / 5.0) * 5e9), 50.0) + 1
+    for topic in DETERMINISTIC_TOPICS:
+        # Every sample from t = 0, exactly one control period apart; in lockstep the controller
+        # (and the converter) answered each one, with its stamp.
         assert [stamp_of(m) for _, m in messages[topic]] == \
             [k * PERIOD_NS for k in range(n)], topic
-    assert [stamp_of(m) for _, m in messages['/diagnostics']] == \
-        [k * 1_000_000_000 for k in range(math.floor(last_s) + 1)]
-    # The controller answers states with their own stamps (it may skip some when behind, and
-    # the first if its subscriptions were still matching when the plant started).
-    torque_stamps = [stamp_of(m) for _, m in messages['/torque']]
-    assert torque_stamps == sorted(set(torque_stamps)) and torque_stamps[0] < 10 * PERIOD_NS
-    assert all(stamp % PERIOD_NS == 0 for stamp in torque_stamps)
-    assert len(torque_stamps) > n / 4
+    # The plant's state status once per simulated second (its pace status is on wall time).
+    assert [stamp_of(m) for _, m in messages['/diagnostics'] if statuses([m], 'attitude plant')] \
+        == [k * 1_000_000_000 for k in range(math.floor(last_s) + 1)]
 
 
-def test_demo_final_attitude_is_the_target_within_a_tenth_of_a_degree(demo):
-    _, _, run_dir = demo
+def test_two_demo_runs_record_bit_identical_plant_and_controller_messages(demos):
+    first, second = (raw_messages(run_dir / 'bag') for _, run_dir in demos)
+    for topic in DETERMINISTIC_TOPICS:
+        assert first[topic] == second[topic], topic
+    # The plant's state status too; its pace status (achieved factor, ...) and the converter's
+    # status measure the wall clock and are not expected to repeat.
+    plant = [read_bag_statuses(run_dir / 'bag') for _, run_dir in demos]
+    assert plant[0] == plant[1] and len(plant[0]) > 30
+
+
+def read_bag_statuses(bag):
+    """The plant's state statuses of a bag, as (name, level, message, values) tuples."""
+    return [(s.name, s.level, s.message, tuple((kv.key, kv.value) for kv in s.values))
+            for s in statuses([m for _, m in read_bag(bag)['/diagnostics']], 'attitude plant')]
+
+
+def test_demo_final_attitude_is_the_target_within_a_tenth_of_a_degree(demos):
+    _, run_dir = demos[0]
     messages = read_bag(run_dir / 'bag')
     roll, pitch, yaw = (math.radians(v) for v in TARGET_DEG)
     target = Rotation.from_euler('ZYX', [yaw, pitch, roll])
@@ -93,6 +120,15 @@ def test_demo_final_attitude_is_the_target_within_a_tenth_of_a_degree(demo):
         < 0.1
     rates = messages['/attitude/body_rates'][-1][1].vector
     assert math.degrees(math.hypot(rates.x, rates.y, rates.z)) < 0.01
+
+
+def test_last_sample_index_follows_the_plant_grid():
+    # Samples at floor(k 1e9 / rate) ns: at 3 Hz 0, 333333333, 666666666, 1000000000, ...
+    assert last_sample_index(0, 3.0) == 0
+    assert last_sample_index(333_333_332, 3.0) == 0
+    assert last_sample_index(333_333_333, 3.0) == 1
+    assert last_sample_index(999_999_999, 3.0) == 2
+    assert last_sample_index(5_000_000_000, 50.0) == 250
 
 
 def test_settling_monitor_needs_the_whole_hold_inside_the_band():

@@ -18,7 +18,7 @@ import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ros_context, spin_until,
-                         stamp_ns, start_executable, stop)
+                         stamp_ns, start_executable, status_values, statuses, stop)
 from std_srvs.srv import SetBool, Trigger
 
 MOMENTS = [0.185, 0.144, 0.061]
@@ -70,8 +70,9 @@ def vector(message):
     return (message.vector.x, message.vector.y, message.vector.z)
 
 
-def diagnostics_values(message):
-    return {kv.key: kv.value for kv in message.status[0].values}
+def pace_counts(got):
+    """The lockstep counts of the last pace status, once one reports ``simulation_time_s``."""
+    return status_values(statuses(got.messages['/diagnostics'], 'pace and inputs')[-1])
 
 
 @pytest.mark.parametrize('publish_rate', [50.0, 333.0, 1000.0])
@@ -142,7 +143,7 @@ def test_stale_future_and_duplicate_commands_and_the_last_current_one_wins():
                 (stamp, (0.5, 0.5, 0.5)),               # current, then replaced:
                 (stamp, good)]                          # the last current one wins
 
-    samples = 101  # to t = 1 s, where the second diagnostics message has the counts
+    samples = 101
     with ros_context() as (context, executor):
         plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
             100.0, start_paused=True, lockstep_timeout=0.0)))
@@ -160,7 +161,10 @@ def test_stale_future_and_duplicate_commands_and_the_last_current_one_wins():
             future = step.call_async(Trigger.Request())
             spin_until(executor, lambda: future.done() and got.count('torque') >= 4 * (k + 1),
                        DEADLINE_S, f'sample {k} and its four answers')
-        spin_until(executor, lambda: got.count('/diagnostics') >= 2, DEADLINE_S, 'diagnostics')
+        # The counts of the pace status published after the last answer (once a second).
+        count = got.count('/diagnostics')
+        spin_until(executor, lambda: len(statuses(got.messages['/diagnostics'][count:],
+                                                  'pace and inputs')) > 0, DEADLINE_S, 'pace')
     simulator = pure_simulator(100.0)
     truth = simulator.advance(0)
     for k in range(samples - 1):
@@ -168,8 +172,8 @@ def test_stale_future_and_duplicate_commands_and_the_last_current_one_wins():
         truth.append(simulator.advance_to_next_sample())
     assert [quaternion(m) for m in got.messages['attitude/quaternion']] == \
         [state.quaternion for state in truth]
-    values = diagnostics_values(got.messages['/diagnostics'][-1])
-    answered = samples - 1  # one of each kind per answer (two futures for the first)
+    values = pace_counts(got)
+    answered = samples  # one of each kind per answer (two futures for the first)
     assert int(values['lockstep_commands_stale']) == answered - 1
     assert int(values['lockstep_commands_future']) == answered + 1
     assert int(values['lockstep_commands_duplicate']) == answered
@@ -236,7 +240,7 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
     def script(k, stamp):
         return [] if k in quiet else [(stamp, (0.0, 0.0, 0.0005))]
 
-    samples = 101  # to t = 1 s, where the second diagnostics message has the counts
+    samples = 101
     with ros_context() as (context, executor):
         plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
             100.0, lockstep_timeout=0.2, sim_time_limit=1.0, start_paused=True)))
@@ -251,9 +255,11 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
             s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
             and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
         pause.call_async(SetBool.Request(data=False))
-        spin_until(executor, lambda: got.count('attitude/quaternion') >= samples and
-                   got.count('/diagnostics') >= 2, DEADLINE_S,
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= samples, DEADLINE_S,
                    'samples through the quiet stretch')
+        count = got.count('/diagnostics')
+        spin_until(executor, lambda: len(statuses(got.messages['/diagnostics'][count:],
+                                                  'pace and inputs')) > 0, DEADLINE_S, 'pace')
     # The plant went on with the command it held through the quiet samples.
     simulator = pure_simulator(100.0)
     truth = simulator.advance(0)
@@ -265,7 +271,7 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
         [state.quaternion for state in truth]
     # One timeout per quiet sample; a loaded machine may add one where an answer took 0.2 s
     # (the commands are constant, so the trajectory is the same either way).
-    timeouts = int(diagnostics_values(got.messages['/diagnostics'][-1])['lockstep_timeouts'])
+    timeouts = int(pace_counts(got)['lockstep_timeouts'])
     assert len(quiet) <= timeouts <= len(quiet) + 3
 
 

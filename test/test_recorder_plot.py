@@ -19,7 +19,7 @@ import pytest
 import rclpy
 from rclpy.parameter import Parameter
 from ros_harness import (Collector, DEADLINE_S, RELIABLE, ros_context, spin_for, spin_until,
-                         start_executable, stop)
+                         start_executable, statuses, stop)
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
@@ -119,7 +119,9 @@ def test_recorded_bag_is_a_standard_rosbag2_bag_with_every_sample_once(plant_bag
         assert [stamp_of(m) for _, m in messages[topic]] == \
             [k * PERIOD_NS for k in range(n)], topic
     last_s = (n - 1) * PERIOD_NS * 1e-9
-    assert len(messages['/diagnostics']) == math.floor(last_s) + 1
+    # The plant's state status once per simulated second (its pace status is on wall time).
+    assert len(statuses([m for _, m in messages['/diagnostics']], 'attitude plant')) == \
+        math.floor(last_s) + 1
     # The bytes are written as received: the bag holds exactly what a subscriber got.
     assert [(m.header.stamp.sec, m.header.stamp.nanosec, m.quaternion.x, m.quaternion.y,
              m.quaternion.z, m.quaternion.w)

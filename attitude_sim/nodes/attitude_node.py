@@ -50,6 +50,8 @@ BURST_BUDGET_S = 0.002
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
 WARN_THROTTLE_S = 2.0
+# The pace and inputs status is published this often (wall s).
+PACE_REPORT_PERIOD_S = 1.0
 # A halted plant repeats its ERROR log and diagnostics this often (wall s).
 HALT_REPORT_PERIOD_S = 1.0
 # Lockstep waiting for ever repeats the sample it waits for this often (wall s).
@@ -87,6 +89,8 @@ class AttitudeNode(Node):
         self._outputs = SampleOutputs(self, self._inertial_frame, self._body_frame,
                                       values['publish_clock'])
         self._diagnostics = DiagnosticsOutput(self)
+        self._reported_timeouts = 0
+        self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)
         self.create_subscription(Vector3Stamped, 'torque', self._on_torque, STATE_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
@@ -317,42 +321,56 @@ class AttitudeNode(Node):
                 NANOSECONDS_PER_SECOND
 
     def _publish_diagnostics(self, sample):
-        simulator, pacer = self._simulator, self._pacer
-        achieved = pacer.achieved_factor
+        """Publish the state's status (once per simulated second, and while halted)."""
+        simulator = self._simulator
         level, message = 'OK', 'integrating'
         if sample.gimbal_lock:
             level, message = 'WARN', 'gimbal lock (pitch +-90 deg)'
-        if pacer.dropped_ns:
-            level, message = 'WARN', (
-                f'cannot keep real_time_factor {pacer.real_time_factor:g}: achieved '
-                f'{achieved:.3g}' if achieved is not None else 'falling behind the pace')
         if sample.accuracy_exceeded:
             level, message = 'WARN', simulator.accuracy_warning or 'accuracy exceeded'
         if simulator.halted:
             level, message = 'ERROR', simulator.halt_reason
-        values = [
+        self._diagnostics.publish('attitude plant', sample.time_ns, level, message, (
             ('simulation_time_s', f'{sample.time_ns * 1e-9:.9f}'),
             ('kinetic_energy_J', repr(sample.kinetic_energy)),
             ('angular_momentum_norm_Nms', repr(math.hypot(*sample.angular_momentum))),
             ('quaternion_norm_error', repr(sample.quaternion_norm_error)),
             ('steps_taken', str(simulator.steps_taken)),
-            ('steps_late', str(pacer.steps_late)),
-            ('real_time_factor_requested', f'{pacer.real_time_factor:g}'),
-            ('real_time_factor_achieved', 'n/a' if achieved is None else f'{achieved:.4g}'),
-            ('pace_dropped_s', f'{pacer.dropped_ns * 1e-9:.9f}'),
             ('gimbal_lock', str(sample.gimbal_lock).lower()),
             ('accuracy_exceeded', str(sample.accuracy_exceeded).lower()),
             ('halted', str(simulator.halted).lower()),
+        ))
+
+    def _on_pace_timer(self):
+        """Publish the pace and inputs status (once a second of wall time)."""
+        pacer, run, gate = self._pacer, self._run, self._run.gate
+        achieved = pacer.achieved_factor
+        level, message = 'OK', 'paused' if run.paused else 'running'
+        if pacer.dropped_ns:
+            level, message = 'WARN', (
+                f'cannot keep real_time_factor {pacer.real_time_factor:g}: achieved '
+                f'{achieved:.3g}' if achieved is not None else 'falling behind the pace')
+        values = [
+            ('simulation_time_s', f'{self._simulator.time_ns * 1e-9:.9f}'),
+            ('paused', str(run.paused).lower()),
+            ('real_time_factor_requested', f'{pacer.real_time_factor:g}'),
+            ('real_time_factor_achieved', 'n/a' if achieved is None else f'{achieved:.4g}'),
+            ('steps_late', str(pacer.steps_late)),
+            ('pace_dropped_s', f'{pacer.dropped_ns * 1e-9:.9f}'),
             ('torque_commands_rejected', str(self._rejected_commands)),
             ('torque_commands_stale', str(self._torque_order.stale)),
         ]
-        gate = self._run.gate
         if gate is not None:
-            values += [('lockstep_timeouts', str(gate.timeouts)),
+            if gate.timeouts > self._reported_timeouts and level == 'OK':
+                level, message = 'WARN', 'lockstep timeouts: a controller did not answer'
+            self._reported_timeouts = gate.timeouts
+            values += [('lockstep_waiting', str(gate.waiting() and not gate.complete()).lower()),
+                       ('lockstep_timeouts', str(gate.timeouts)),
                        ('lockstep_commands_stale', str(gate.stale)),
                        ('lockstep_commands_duplicate', str(gate.duplicates)),
                        ('lockstep_commands_future', str(gate.future))]
-        self._diagnostics.publish(sample.time_ns, level, message, values)
+        self._diagnostics.publish('pace and inputs', self._simulator.time_ns, level, message,
+                                  values)
 
 
 def main(args=None):

@@ -87,16 +87,22 @@ class SampleOutputs:
 
 
 class DiagnosticsOutput:
-    """``/diagnostics``: one ``DiagnosticStatus`` of the plant, stamped with simulation time."""
+    """
+    ``/diagnostics``: the plant's statuses, one ``DiagnosticArray`` each, stamped with sim time.
+
+    Two statuses, named ``<node>: attitude plant`` (the simulated state: a function of the
+    trajectory alone, so two runs with the same inputs publish the same messages) and
+    ``<node>: pace and inputs`` (the wall clock and the other processes: achieved factor, late
+    steps, commands refused, lockstep waits).
+    """
 
     def __init__(self, node):
         self._publisher = create_output_publisher(node, DiagnosticArray, '/diagnostics')
-        self._name = f'{node.get_fully_qualified_name()}: attitude plant'
         self._hardware_id = node.get_fully_qualified_name()
 
-    def publish(self, time_ns, level, message, values):
-        """Publish a status of ``level`` ('OK', 'WARN', 'ERROR') with ``(key, text)`` values."""
-        status = DiagnosticStatus(level=LEVELS[level], name=self._name,
+    def publish(self, status_name, time_ns, level, message, values):
+        """Publish ``'<node>: <status_name>'`` at ``level`` ('OK', 'WARN', 'ERROR')."""
+        status = DiagnosticStatus(level=LEVELS[level], name=f'{self._hardware_id}: {status_name}',
                                   hardware_id=self._hardware_id, message=message)
         status.values = [KeyValue(key=key, value=value) for key, value in values]
         array = DiagnosticArray(status=[status])

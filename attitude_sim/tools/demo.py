@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_demo: the main job end to end: a closed-loop slew, recorded and plotted.
+attitude_demo: the main job end to end: a closed-loop slew in lockstep, recorded and plotted.
 
 What it does, in order:
 
@@ -9,38 +9,34 @@ What it does, in order:
    ``<output-dir>/demo_<date-time>/bag`` (rosbag2, mcap), logged in simulation time;
 2. starts the installed executables as subprocesses (their logs go next to the bag):
    ``attitude_node`` with the installed ``config/attitude_sim.yaml`` (the 6U CubeSat: tip-off
-   tumble, 2 mN m per axis, 0.5 s torque timeout) overridden to run as fast as possible with
-   ``/clock`` (``real_time_factor:=0.0 publish_clock:=true``), to publish at
-   :data:`DEFAULT_PUBLISH_RATE` Hz and to start paused; ``slew_controller``
-   (``use_sim_time``) with the same file (its ``/**`` section gives ``inertia`` and
-   ``max_torque``) and the target; ``conversion_node``
-   (``use_sim_time``) with ``~/quaternion_in:=/attitude/quaternion`` (the demo runs on without
-   it, with a warning, when it is not installed or dies);
+   tumble, 2 mN m per axis, 0.5 s torque timeout, 50 Hz samples) overridden to run in
+   **lockstep** as fast as the loop goes (``lockstep:=true real_time_factor:=0.0
+   publish_clock:=true``) and to start paused; ``slew_controller`` (``use_sim_time``) with the
+   same file (its ``/**`` section gives ``inertia`` and ``max_torque``) and the target;
+   ``conversion_node`` (``use_sim_time``) with ``~/quaternion_in:=/attitude/quaternion`` (the
+   demo runs on without it, with a warning, when it is not installed or dies);
 3. once every subscription has matched its publishers, un-pauses the plant, so the bag holds
-   the run from t = 0 without a gap;
-4. stops when the slew has settled (pointing error below :data:`SETTLED_ERROR_DEG` and body
-   rates below :data:`SETTLED_RATE_DEG_S` for :data:`SETTLED_HOLD_S` of simulation time), or
-   when the simulation-time or wall-time limit passes: pauses the plant, lets the recorder
-   drain, closes the bag, stops the processes;
-5. writes ``plot.png`` next to the bag and prints where both are, the settling time (the
-   simulation time from which the slew stayed inside the band) and the final pointing error.
+   the run from t = 0 without a gap. In lockstep the plant waits for the controller's answer to
+   each sample: the controller acts on every state at the configuration's own control rate,
+   and no sample is lost however fast the loop runs;
+4. runs the plant in stretches of :data:`STRETCH_S` of simulation time (``sim_time_limit``):
+   at the end of each stretch the plant pauses by itself, the demo waits until every sample of
+   the stretch is in the bag, and decides, from the samples alone, whether the slew has settled
+   (pointing error below :data:`SETTLED_ERROR_DEG` and body rates below
+   :data:`SETTLED_RATE_DEG_S` for :data:`SETTLED_HOLD_S` of simulation time), or the
+   simulation- or wall-time limit has passed. So the run stops at the same sample every time:
+   two runs with the same arguments record bit-identical plant and controller messages;
+5. closes the bag, stops the processes, writes ``plot.png`` next to the bag and prints where
+   both are, the settling time (the simulation time from which the slew stayed inside the band)
+   and the final pointing error.
 
 Exit status 0 when the slew settled, 1 when it did not (or a process failed), 2 for bad
 arguments. ``ROS_DOMAIN_ID`` and discovery settings are the caller's.
-
-Why 10 Hz and not the file's 50 Hz: nothing in a ROS graph slows a publisher down for its
-readers, and as fast as possible the plant's pace is set by its own CPU only. The Python readers
-(controller, converter, this recorder) take 0.04 to 0.5 ms per message; at 50 Hz they fall
-behind (measured on 2 cores: the controller acting on states seconds old, the plant's 0.5 s
-torque timeout zeroing its commands, and gaps in the bag once a reader fell more than the
-plant's writer history of 10 samples behind, since reliable delivery gives up there). At 10 Hz
-(still 50 samples per closed-loop time constant 1/wn) the graph keeps up and a 55 s slew runs in
-about 2 s, also with both cores busy with other work. ``--real-time-factor`` paces the plant
-instead (10: every state is answered, about 6 s).
 """
 
 import argparse
 from datetime import datetime
+from fractions import Fraction
 import math
 from pathlib import Path
 import signal
@@ -51,12 +47,14 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from attitude_sim.nodes.messages import nanoseconds_from_stamp, vector3_values
 from attitude_sim.tools.plot import plot_bag, PlotError
-from attitude_sim.tools.recorder import BagRecorder
+from attitude_sim.tools.recorder import BagRecorder, RECORD_DEPTH
 from geometry_msgs.msg import Vector3Stamped
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.parameter import Parameter
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_srvs.srv import SetBool
 
 PACKAGE = 'attitude_sim'
@@ -66,24 +64,31 @@ SETTLED_ERROR_DEG = 0.1
 SETTLED_RATE_DEG_S = 0.01
 SETTLED_HOLD_S = 5.0
 DEFAULT_SIM_LIMIT_S = 300.0
-#: Plant pace (0 = as fast as possible) and samples per simulated second (see the module
-#: docstring for why 10 Hz).
+#: Plant pace (0 = as fast as the lockstep loop goes); samples per simulated second: None
+#: keeps the configuration's own.
 DEFAULT_REAL_TIME_FACTOR = 0.0
-DEFAULT_PUBLISH_RATE = 10.0
+DEFAULT_PUBLISH_RATE = None
 DEFAULT_WALL_LIMIT_S = 50.0
+#: Simulation time of one stretch between two settling decisions, s.
+STRETCH_S = 5.0
 #: Wall time allowed for the processes to start and discover each other, s.
 STARTUP_TIMEOUT_S = 20.0
 #: The recorder's own subscriptions report their matches, the other processes' only show in
 #: the graph, which can run ahead of their DDS matches: wait this long (wall s) before the
 #: first sample is published.
 MATCH_MARGIN_S = 1.0
-#: The recorder has drained when nothing arrived for this long (wall s) after the pause.
-DRAIN_QUIET_S = 0.5
-DRAIN_LIMIT_S = 10.0
+#: How long (wall s) the demo waits for a stretch's samples once the plant should have paused.
+STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
 STOP_TIMEOUT_S = 5.0
+#: The monitor's subscriptions keep every sample until it judges them, as the recorder does.
+RECORD_QOS = QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
                 '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
+#: Topics that carry one message per sample: a stretch is complete when each has its last one.
+PER_SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
+                     '/attitude/imu', '/attitude/angular_momentum', '/clock', '/torque',
+                     '/slew/error')
 
 
 class SettlingMonitor:
@@ -139,7 +144,8 @@ def _arguments(argv):
                         help='plant pace, simulated s per wall s; 0 = as fast as possible '
                              '(default: %(default)s)')
     parser.add_argument('--publish-rate', type=float, default=DEFAULT_PUBLISH_RATE,
-                        help='plant samples per simulated s, Hz (default: %(default)s)')
+                        help='plant samples (and control steps) per simulated s, Hz '
+                             '(default: as in the configuration file)')
     parser.add_argument('--sim-limit', type=float, default=DEFAULT_SIM_LIMIT_S,
                         help='give up after this much simulation time, s (default: '
                              '%(default)s)')
@@ -162,6 +168,12 @@ def _ros_list(values):
     return '[' + ', '.join(repr(float(v)) for v in values) + ']'
 
 
+def last_sample_index(time_ns, publish_rate):
+    """Return the index of the last sample at or before ``time_ns`` (the plant's sample grid)."""
+    # Samples lie on floor(k 1e9 / rate) ns: k is the largest with k 1e9 / rate < time_ns + 1.
+    return math.ceil((time_ns + 1) * Fraction(publish_rate) / 1_000_000_000) - 1
+
+
 class Demo:
     """The demo's ROS side: recorder, monitor, child processes; see the module docstring."""
 
@@ -174,22 +186,28 @@ class Demo:
         self.node = rclpy.create_node('attitude_demo', parameter_overrides=[
             Parameter('use_sim_time', value=True)])
         # The demo process records every message of the graph; rclpy's C++ events executor
-        # costs about 40 us per message here against 160 us for SingleThreadedExecutor.
+        # costs about a quarter of SingleThreadedExecutor's CPU per message.
         self.executor = EventsExecutor()
         self.executor.add_node(self.node)
         self.recorder = BagRecorder(self.node, run_dir / 'bag')
-        self._rate = math.inf
-        self.node.create_subscription(Vector3Stamped, '/attitude/body_rates', self._on_rates, 10)
-        self.node.create_subscription(Vector3Stamped, '/slew/error', self._on_error, 10)
+        # Rates and errors by stamp: the settling decision is a function of the samples alone.
+        self._rates, self._errors = {}, {}
+        self._judged_ns = -1
+        self.node.create_subscription(Vector3Stamped, '/attitude/body_rates', self._on_rates,
+                                      RECORD_QOS)
+        self.node.create_subscription(Vector3Stamped, '/slew/error', self._on_error, RECORD_QOS)
         self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
+        self.plant_parameters = AsyncParameterClient(self.node, '/attitude_dynamics')
 
     # -- processes ----------------------------------------------------------------------------
     def start_processes(self):
         """Start plant, controller and converter; return the names of those started."""
         params = Path(get_package_share_directory(PACKAGE)) / 'config' / 'attitude_sim.yaml'
         plant = ['-p', f'real_time_factor:={self.options.real_time_factor!r}',
-                 '-p', f'publish_rate:={self.options.publish_rate!r}',
-                 '-p', 'publish_clock:=true', '-p', 'start_paused:=true']
+                 '-p', 'lockstep:=true', '-p', 'publish_clock:=true',
+                 '-p', 'start_paused:=true', '-p', f'sim_time_limit:={STRETCH_S!r}']
+        if self.options.publish_rate is not None:
+            plant += ['-p', f'publish_rate:={self.options.publish_rate!r}']
         controller = ['-p', 'use_sim_time:=true', '-p', 'target_euler_321:=' + _ros_list(
             math.radians(v) for v in self.options.target_degrees)]
         if self.options.natural_frequency is not None:
@@ -252,7 +270,7 @@ class Demo:
         if 'conversion_node' in self.processes and \
                 'attitude_converter' not in self._subscribers('/attitude/quaternion'):
             return False
-        return self.pause.service_is_ready()
+        return self.pause.service_is_ready() and self.plant_parameters.services_are_ready()
 
     def spin_until(self, predicate, timeout_s):
         """Spin until ``predicate()``; False on timeout or when a required process died."""
@@ -263,36 +281,48 @@ class Demo:
             self.executor.spin_once(timeout_sec=0.01)
         return True
 
+    def _call(self, future):
+        self.executor.spin_until_future_complete(future, timeout_sec=5.0)
+        return future.result() if future.done() else None
+
     def set_paused(self, paused):
         """Pause or resume the plant; True when it answered."""
-        future = self.pause.call_async(SetBool.Request(data=paused))
-        self.executor.spin_until_future_complete(future, timeout_sec=5.0)
-        return future.done() and future.result() is not None and future.result().success
+        result = self._call(self.pause.call_async(SetBool.Request(data=paused)))
+        return result is not None and result.success
 
-    def drain(self):
-        """Spin until the recorder has received nothing for :data:`DRAIN_QUIET_S`."""
-        last_count, quiet_since = -1, time.monotonic()
-        give_up = quiet_since + DRAIN_LIMIT_S  # a plant that never paused must not hang us
-        while time.monotonic() - quiet_since < DRAIN_QUIET_S and time.monotonic() < give_up:
-            count = sum(self.recorder.counts.values())
-            if count != last_count:
-                last_count, quiet_since = count, time.monotonic()
-            self.executor.spin_once(timeout_sec=0.05)
+    def plant_parameter(self, name):
+        """Return the plant's value of parameter ``name`` (None when it does not answer)."""
+        result = self._call(self.plant_parameters.get_parameters([name]))
+        return None if result is None else parameter_value_to_python(result.values[0])
+
+    def run_stretch(self, end_s):
+        """Let the plant run to ``end_s`` of simulation time; True once it resumed."""
+        result = self._call(self.plant_parameters.set_parameters(
+            [Parameter('sim_time_limit', value=float(end_s))]))
+        return result is not None and all(r.successful for r in result.results) and \
+            self.set_paused(False)
+
+    def stretch_recorded(self, samples):
+        """Return True when every per-sample topic has ``samples`` messages in the bag."""
+        counts = self.recorder.counts
+        return all(counts.get(topic, 0) >= samples for topic in PER_SAMPLE_TOPICS
+                   if topic != '/torque' or 'slew_controller' in self.processes)
 
     # -- monitoring ---------------------------------------------------------------------------
     def _on_rates(self, message):
-        self._rate = math.sqrt(sum(v * v for v in vector3_values(message.vector)))
+        self._rates[nanoseconds_from_stamp(message.header.stamp)] = \
+            math.sqrt(sum(v * v for v in vector3_values(message.vector)))
 
     def _on_error(self, message):
-        # The controller publishes an error per state; the rates are the latest received
-        # (the same state's or the one before): enough for a band held for seconds.
-        error = math.sqrt(sum(v * v for v in vector3_values(message.vector)))
-        self.monitor.update(nanoseconds_from_stamp(message.header.stamp) * 1e-9, error,
-                            self._rate)
+        self._errors[nanoseconds_from_stamp(message.header.stamp)] = \
+            math.sqrt(sum(v * v for v in vector3_values(message.vector)))
 
-    def sim_time_s(self):
-        """Return the simulation time now (the latest /clock), s."""
-        return self.node.get_clock().now().nanoseconds * 1e-9
+    def judge(self, until_ns):
+        """Feed the monitor every sample up to ``until_ns``, in stamp order; return settled."""
+        for stamp in sorted(s for s in self._errors if self._judged_ns < s <= until_ns):
+            self.monitor.update(stamp * 1e-9, self._errors.pop(stamp), self._rates.pop(stamp))
+            self._judged_ns = stamp
+        return self.monitor.settled
 
     def _warn(self, text):
         self.node.get_logger().warning(text)
@@ -312,20 +342,26 @@ def run(options):
                   + (f' ({failed} exited; see {run_dir / (failed + ".log")})' if failed else ''),
                   file=sys.stderr)
             return 1
+        rate = demo.plant_parameter('publish_rate')
         time.sleep(MATCH_MARGIN_S)
-        if not demo.set_paused(False):
-            print('attitude_demo: the plant did not start (~/pause false failed)',
-                  file=sys.stderr)
-            return 1
         phases['start-up'], mark = time.monotonic() - mark, time.monotonic()
         deadline = mark + options.wall_limit
-        demo.spin_until(lambda: demo.monitor.settled or demo.sim_time_s() >= options.sim_limit
-                        or time.monotonic() > deadline, options.wall_limit)
-        failed = demo.failed_process()
-        simulated = demo.sim_time_s()
-        demo.set_paused(True)
+        failed, end_s = None, 0.0
+        while not demo.monitor.settled and end_s < options.sim_limit and \
+                time.monotonic() < deadline:
+            end_s = min(end_s + STRETCH_S, options.sim_limit)
+            if not demo.run_stretch(end_s):
+                print('attitude_demo: the plant did not start (~/pause false failed)',
+                      file=sys.stderr)
+                return 1
+            end_ns = round(end_s * 1e9)
+            samples = last_sample_index(end_ns, rate) + 1
+            if not demo.spin_until(lambda: demo.stretch_recorded(samples), STRETCH_LIMIT_S):
+                failed = demo.failed_process() or 'the recording'
+                break
+            demo.judge(end_ns)
+        simulated = end_s
         phases['run'], mark = time.monotonic() - mark, time.monotonic()
-        demo.drain()
         demo.recorder.close()
         demo.stop_processes()
         phases['stop'], mark = time.monotonic() - mark, time.monotonic()
