@@ -47,14 +47,12 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from attitude_sim.nodes.messages import nanoseconds_from_stamp, vector3_values
 from attitude_sim.tools.plot import plot_bag, PlotError
-from attitude_sim.tools.recorder import BagRecorder, RECORD_DEPTH
-from geometry_msgs.msg import Vector3Stamped
+from attitude_sim.tools.recorder import BagRecorder
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_srvs.srv import SetBool
 
 PACKAGE = 'attitude_sim'
@@ -81,8 +79,6 @@ MATCH_MARGIN_S = 1.0
 STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
 STOP_TIMEOUT_S = 5.0
-#: The monitor's subscriptions keep every sample until it judges them, as the recorder does.
-RECORD_QOS = QoSProfile(depth=RECORD_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
                 '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
 #: Topics that carry one message per sample: a stretch is complete when each has its last one.
@@ -189,13 +185,14 @@ class Demo:
         # costs about a quarter of SingleThreadedExecutor's CPU per message.
         self.executor = EventsExecutor()
         self.executor.add_node(self.node)
-        self.recorder = BagRecorder(self.node, run_dir / 'bag')
-        # Rates and errors by stamp: the settling decision is a function of the samples alone.
+        # Rates and errors by stamp: the settling decision is a function of the samples alone,
+        # those the bag holds.
         self._rates, self._errors = {}, {}
         self._judged_ns = -1
-        self.node.create_subscription(Vector3Stamped, '/attitude/body_rates', self._on_rates,
-                                      RECORD_QOS)
-        self.node.create_subscription(Vector3Stamped, '/slew/error', self._on_error, RECORD_QOS)
+        self._plant_status_ns = -1  # stamp of the plant's newest state status in the bag
+        self.recorder = BagRecorder(self.node, run_dir / 'bag', observers={
+            '/attitude/body_rates': self._on_rates, '/slew/error': self._on_error,
+            '/diagnostics': self._on_diagnostics})
         self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
         self.plant_parameters = AsyncParameterClient(self.node, '/attitude_dynamics')
 
@@ -302,11 +299,17 @@ class Demo:
         return result is not None and all(r.successful for r in result.results) and \
             self.set_paused(False)
 
-    def stretch_recorded(self, samples):
-        """Return True when every per-sample topic has ``samples`` messages in the bag."""
+    def stretch_recorded(self, samples, end_ns):
+        """
+        Return True when the bag has a stretch's every message.
+
+        ``samples`` messages on every per-sample topic, and the plant's state status of the
+        last whole second at or before ``end_ns``.
+        """
         counts = self.recorder.counts
         return all(counts.get(topic, 0) >= samples for topic in PER_SAMPLE_TOPICS
-                   if topic != '/torque' or 'slew_controller' in self.processes)
+                   if topic != '/torque' or 'slew_controller' in self.processes) and \
+            self._plant_status_ns >= end_ns // 1_000_000_000 * 1_000_000_000
 
     # -- monitoring ---------------------------------------------------------------------------
     def _on_rates(self, message):
@@ -316,6 +319,11 @@ class Demo:
     def _on_error(self, message):
         self._errors[nanoseconds_from_stamp(message.header.stamp)] = \
             math.sqrt(sum(v * v for v in vector3_values(message.vector)))
+
+    def _on_diagnostics(self, message):
+        if any(status.name.endswith(': attitude plant') for status in message.status):
+            self._plant_status_ns = max(self._plant_status_ns,
+                                        nanoseconds_from_stamp(message.header.stamp))
 
     def judge(self, until_ns):
         """Feed the monitor every sample up to ``until_ns``, in stamp order; return settled."""
@@ -356,7 +364,8 @@ def run(options):
                 return 1
             end_ns = round(end_s * 1e9)
             samples = last_sample_index(end_ns, rate) + 1
-            if not demo.spin_until(lambda: demo.stretch_recorded(samples), STRETCH_LIMIT_S):
+            if not demo.spin_until(lambda: demo.stretch_recorded(samples, end_ns),
+                                   STRETCH_LIMIT_S):
                 failed = demo.failed_process() or 'the recording'
                 break
             demo.judge(end_ns)

@@ -40,6 +40,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rclpy.utilities import remove_ros_args
 from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
                                 QosTime)
@@ -106,10 +107,13 @@ class BagRecorder:
         in the graph.
     storage : str
         ``'mcap'`` (default) or ``'sqlite3'``.
+    observers : dict, optional
+        Topic name -> ``callback(message)``: also called with each message of that topic as
+        it is written (deserialized), so a caller acts on exactly what the bag holds.
 
     """
 
-    def __init__(self, node, path, topics=None, storage='mcap'):
+    def __init__(self, node, path, topics=None, storage='mcap', observers=None):
         if storage not in STORAGES:
             raise ValueError(f'unknown storage {storage!r}; choose one of {", ".join(STORAGES)}')
         self._node = node
@@ -123,6 +127,8 @@ class BagRecorder:
         self._connections = {}  # resolved topic -> rosbags Connection
         self.counts = {}  # resolved topic -> messages written
         self._waiting = set()  # resolved topics whose type is not known yet
+        self._observers = {node.resolve_topic_name(name): callback
+                           for name, callback in (observers or {}).items()}
         if topics is None:
             topics = DEFAULT_TOPICS
         if not isinstance(topics, dict):
@@ -179,9 +185,12 @@ class BagRecorder:
                               for p in publishers):
             qos.reliability = ReliabilityPolicy.BEST_EFFORT  # a reliable reader would not match
         self._subscriptions.append(self._node.create_subscription(
-            message_type, topic, self._writer_for(topic, type_name), qos, raw=True))
+            message_type, topic, self._writer_for(topic, type_name, message_type), qos,
+            raw=True))
 
-    def _writer_for(self, topic, type_name):
+    def _writer_for(self, topic, type_name, message_type):
+        observer = self._observers.get(topic)
+
         def write(data):
             connection = self._connections.get(topic)
             if connection is None:
@@ -194,6 +203,8 @@ class BagRecorder:
                 self.counts[topic] = 0
             self._writer.write(connection, self._clock.now().nanoseconds, data)
             self.counts[topic] += 1
+            if observer is not None:
+                observer(deserialize_message(data, message_type))
         return write
 
     def close(self):
