@@ -33,8 +33,6 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.parameter import Parameter
-from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
@@ -78,7 +76,6 @@ class Probe:
             self.node.create_subscription(kind, topic, self._keeper(topic), QOS)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 100)
         self.pause = self.node.create_client(SetBool, 'attitude_dynamics/pause')
-        self.parameters = AsyncParameterClient(self.node, 'attitude_dynamics')
 
     def _keeper(self, topic):
         sent = self.sent[topic]

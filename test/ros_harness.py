@@ -89,7 +89,7 @@ def stamp_ns(message):
 
 
 def statuses(messages, name):
-    """The ``DiagnosticStatus`` entries named ``<node>: <name>`` in ``/diagnostics`` messages."""
+    """Return the ``DiagnosticStatus`` entries named ``<node>: <name>`` in the messages."""
     return [status for message in messages for status in message.status
             if status.name.endswith(f': {name}')]
 

@@ -105,7 +105,7 @@ def test_two_demo_runs_record_bit_identical_plant_and_controller_messages(demos)
 
 
 def read_bag_statuses(bag):
-    """The plant's state statuses of a bag, as (name, level, message, values) tuples."""
+    """Return the plant's state statuses of a bag as (name, level, message, values)."""
     return [(s.name, s.level, s.message, tuple((kv.key, kv.value) for kv in s.values))
             for s in statuses([m for _, m in read_bag(bag)['/diagnostics']], 'attitude plant')]
 

@@ -71,7 +71,7 @@ def vector(message):
 
 
 def pace_counts(got):
-    """The lockstep counts of the last pace status, once one reports ``simulation_time_s``."""
+    """Return the values of the last pace status (the lockstep counts)."""
     return status_values(statuses(got.messages['/diagnostics'], 'pace and inputs')[-1])
 
 
