@@ -257,7 +257,10 @@ class AttitudeNode(Node):
             self._integrate()
         self._simulator.set_torque_command(torque, inertial=frame == self._inertial_frame)
         if gate is not None and gate.complete():
-            self._wake()
+            if self._pacer.real_time_factor:
+                self._wake()  # the pace decides when the next sample is due
+            else:
+                self._integrate()  # now: the loop's latency is the cycle's whole cost
 
     def _reject(self, text):
         self._rejected_commands += 1
