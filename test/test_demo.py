@@ -73,7 +73,9 @@ def test_demo_bag_holds_every_plant_topic_without_a_gap(demo):
         # Every sample from t = 0, exactly one publish period apart: counts = run length.
         assert [stamp_of(m) for _, m in messages[topic]] == \
             [k * PERIOD_NS for k in range(n)], topic
-    assert [stamp_of(m) for _, m in messages['/diagnostics']] == \
+    # /diagnostics is shared: the plant's status every simulated second (the converter's too).
+    assert [stamp_of(m) for _, m in messages['/diagnostics']
+            if m.status[0].name.endswith(': attitude plant')] == \
         [k * 1_000_000_000 for k in range(math.floor(last_s) + 1)]
     # The controller answers states with their own stamps (it may skip some when behind, and
     # the first if its subscriptions were still matching when the plant started).

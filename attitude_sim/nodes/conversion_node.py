@@ -45,6 +45,22 @@ Choices where the contract is silent
   nothing for that message (eq. 31 divides by zero there), with a throttled warning. No NaN
   is ever published.
 
+Request and reply (the converter used as a service, e.g. by
+:class:`attitude_sim.nodes.conversion_client.ConversionClient`)
+
+- Each message taken from an input gives exactly one message on each output that input feeds,
+  with the input's stamp and frame_id, or none at all: a caller correlates a reply with its
+  request by stamp (and frame_id). Nothing is merged, repeated or reordered within a topic.
+- A message is *dropped* (nothing published) when its quaternion or Euler vector is zero or
+  not finite, or an Imu has no orientation; it is *partial* when an Imu gives ``euler_out``
+  but no ``euler_rates_out`` (no or non-finite angular velocity, Euler-rate singularity).
+  The caller learns it from the missing reply (a timeout) and from the counts on
+  ``/diagnostics``.
+- ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), every ``DIAGNOSTICS_PERIOD_S``: one
+  status ``<node>: conversions`` with, per input, ``<input>_received``, ``<input>_converted``
+  (every output it feeds published), ``<input>_partial`` and ``<input>_dropped`` since start;
+  level WARN when something was dropped since the previous status, else OK.
+
 The per-message path uses the rotations module's plain-float single-rotation path and one
 reused message object per output topic, and :func:`main` spins with rclpy's C++
 ``EventsExecutor`` where available (see :func:`spin`): it keeps up with a 2 kHz stream (see
@@ -60,6 +76,7 @@ from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUEN
                                          quaternion_to_euler, quaternion_to_rotation_vector)
 from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
 from attitude_sim.nodes.node_main import run_node, spin_until_shutdown
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
@@ -85,6 +102,8 @@ WARN_THROTTLE_S = 2.0
 SINGULAR_THROTTLE_S = 10.0
 # The executor sleeps at most this long when idle before it checks for shutdown again.
 SPIN_WAKE_S = 0.25
+# Period of the request counts on /diagnostics, s (diagnostic_updater's default rate).
+DIAGNOSTICS_PERIOD_S = 1.0
 # REP 145: element 0 of a covariance = -1 means "this field holds no data".
 NO_DATA = -1.0
 
@@ -124,6 +143,25 @@ class _Output:
         self.publisher.publish(self.message)
 
 
+class _InputCounts:
+    """Messages taken from one input since start, by outcome; ``outputs``: how many it feeds."""
+
+    __slots__ = ('outputs', 'converted', 'partial', 'dropped')
+
+    def __init__(self, outputs):
+        self.outputs = outputs
+        self.converted = self.partial = self.dropped = 0
+
+    def count(self, published):
+        """Count one message that gave ``published`` outputs."""
+        if published == self.outputs:
+            self.converted += 1
+        elif published:
+            self.partial += 1
+        else:
+            self.dropped += 1
+
+
 class ConversionNode(Node):
     """Converts quaternion, Euler and Imu streams into the other representations."""
 
@@ -155,12 +193,17 @@ class ConversionNode(Node):
                                   set_vector3)
         self._quaternion_out = _Output(self, QuaternionStamped, '~/quaternion_out',
                                        'quaternion', set_quaternion)
-        for message_type, topic, convert in (
-                (QuaternionStamped, '~/quaternion_in', self._from_quaternion),
-                (Vector3Stamped, '~/euler_in', self._from_euler),
-                (Imu, '~/imu_in', self._from_imu)):
+        self._counts = {}
+        for message_type, topic, convert, outputs in (
+                (QuaternionStamped, '~/quaternion_in', self._from_quaternion, 2),
+                (Vector3Stamped, '~/euler_in', self._from_euler, 1),
+                (Imu, '~/imu_in', self._from_imu, 2)):
+            counts = self._counts[topic[2:]] = _InputCounts(outputs)
             self.create_subscription(message_type, topic, functools.partial(
-                self._on_input, topic[2:], convert), INPUT_QOS)
+                self._on_input, topic[2:], convert, counts), INPUT_QOS)
+        self._dropped_reported = 0
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', QOS)
+        self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
         self._logger.info(f'converting with sequence {self._sequence}, '
                           f'{"degrees" if self._to_user != 1.0 else "radians"}')
 
@@ -189,8 +232,8 @@ class ConversionNode(Node):
                 self._from_user = math.radians(1.0) if parameter.value else 1.0
 
     # -- the one path every input takes ---------------------------------------------------------
-    def _on_input(self, topic, convert, message):
-        """Convert ``message`` with ``convert`` and publish each ``(output, values)`` it gives."""
+    def _on_input(self, topic, convert, counts, message):
+        """Convert ``message`` with ``convert``, publish each ``(output, values)`` it gives."""
         try:
             results = convert(message)
         except (ValueError, ArithmeticError) as error:
@@ -198,10 +241,30 @@ class ConversionNode(Node):
             # input" for a case nobody foresaw.
             self._logger.error(f'{topic}: conversion failed ({error}); message dropped',
                                throttle_duration_sec=WARN_THROTTLE_S)
-            return
+            results = ()
         header = message.header
         for output, values in results:
             output.publish(header, values)
+        counts.count(len(results))
+
+    def _publish_diagnostics(self):
+        """Publish the request counts of every input on ``/diagnostics``."""
+        dropped = sum(counts.dropped for counts in self._counts.values())
+        name = self.get_fully_qualified_name()
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if dropped > self._dropped_reported else
+            DiagnosticStatus.OK, name=f'{name}: conversions', hardware_id=name,
+            message=f'{dropped - self._dropped_reported} input messages dropped since the '
+            'previous status' if dropped > self._dropped_reported else 'converting')
+        self._dropped_reported = dropped
+        for topic, counts in self._counts.items():
+            received = counts.converted + counts.partial + counts.dropped
+            status.values += [KeyValue(key=f'{topic}_{key}', value=str(value)) for key, value in (
+                ('received', received), ('converted', counts.converted),
+                ('partial', counts.partial), ('dropped', counts.dropped))]
+        message = DiagnosticArray(status=[status])
+        message.header.stamp = self.get_clock().now().to_msg()
+        self._diagnostics.publish(message)
 
     def _unit_quaternion(self, quaternion, topic):
         """Return the normalised ``(x, y, z, w)`` of a message field, or None to drop it."""
@@ -296,12 +359,24 @@ def spin(node):
     is driven here by ``spin_once`` with a timeout, which sleeps when idle and raises
     ``ExternalShutdownException`` on shutdown like the standard executor.
     """
+    spin_until_shutdown(node, make_executor(node.context), wake_s=SPIN_WAKE_S)
+
+
+def make_executor(context):
+    """
+    Return rclpy's C++ ``EventsExecutor`` where this rclpy has it, else the standard one.
+
+    The ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) dispatches a message
+    for about a fifth of the CPU of the Python ``SingleThreadedExecutor``, which alone spends
+    most of a core at 2 kHz. Its ``spin()`` (and ``spin_once()`` without a timeout)
+    busy-waits in rclpy 7.1.5; :func:`spin` calls ``spin_once`` with a timeout, which sleeps
+    when idle.
+    """
     try:
         from rclpy.experimental import EventsExecutor
-        executor = EventsExecutor(context=node.context)
     except ImportError:
-        executor = SingleThreadedExecutor(context=node.context)
-    spin_until_shutdown(node, executor, wake_s=SPIN_WAKE_S)
+        return SingleThreadedExecutor(context=context)
+    return EventsExecutor(context=context)
 
 
 def main(args=None):
