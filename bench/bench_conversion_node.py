@@ -36,7 +36,7 @@ import threading
 import time
 
 from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, QOS, spin
-from bench.common import microseconds_per_call, print_table
+from bench.common import microseconds_per_call, print_table, start_in_own_graph
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import rclpy
@@ -261,14 +261,8 @@ def main(argv=None):
     options = parser.parse_args(argv)
     if options.echo:
         return echo_main(options.echo[0], int(options.echo[1]))
-    if not os.access(NODE, os.X_OK):
-        print(f'{NODE} is missing: run `make setup` first', file=sys.stderr)
+    if not start_in_own_graph(NODE):
         return 1
-    # A domain of this run's own, inherited by the node processes: tests or a developer's
-    # graph on this machine neither disturb the numbers nor see the stream.
-    os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    print(f'{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start')
     print_table(('input', 'us per message (convert + publish)'), callback_costs(),
                 title='in-process callback cost, one message, no subscribers')
     context = rclpy.Context()

@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Timing and table helpers shared by the benchmark scripts in ``bench/``."""
 
+import os
+import sys
 import time
 
 
@@ -34,3 +36,19 @@ def print_table(headers, rows, title=None):
     print('|' + '|'.join('-' * (w + 2) for w in widths) + '|')
     for row in cells[1:]:
         print(line(row))
+
+
+def start_in_own_graph(executable):
+    """
+    Prepare a run that starts ``executable`` (a path); return False if it is not installed.
+
+    The run gets a DDS domain of its own on this machine only, inherited by the processes it
+    starts: tests or a developer's graph here neither disturb the numbers nor see the traffic.
+    """
+    if not os.access(executable, os.X_OK):
+        print(f'{executable} is missing: run `make setup` first', file=sys.stderr)
+        return False
+    os.environ.setdefault('ROS_DOMAIN_ID', str(150 + os.getpid() % 50))
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    print(f'{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start')
+    return True
