@@ -24,7 +24,8 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
+                             SingleThreadedExecutor)
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
@@ -457,3 +458,15 @@ def test_without_a_converter_the_call_times_out_naming_the_missing_match():
         client.destroy()
         with pytest.raises(RuntimeError):
             client.convert_quaternion((0.0, 0.0, 0.0, 1.0), 1.0)
+
+
+def test_a_shutdown_of_the_context_ends_a_waiting_call():
+    with ros_context() as (context, _):
+        client = ConversionClient(rclpy.create_node('script', context=context),
+                                  '/nobody/attitude_converter')
+        # Whether the shutdown comes before or while the call waits, it ends the call.
+        shutdown = threading.Timer(0.5, rclpy.shutdown, kwargs={'context': context})
+        shutdown.start()
+        with pytest.raises(ExternalShutdownException):
+            client.convert_quaternion((0.0, 0.0, 0.0, 1.0), 2 * TIMEOUT_S)
+        shutdown.join()

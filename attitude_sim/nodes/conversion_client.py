@@ -479,7 +479,7 @@ class ConversionClient:
         self._waiting.add(event)
         try:
             while not ready():
-                if not self._context.ok():
+                if not self._context.ok():  # the EventsExecutor raises it, the fallback not
                     raise ExternalShutdownException()
                 remaining = deadline - time.monotonic()
                 if remaining <= 0.0:
