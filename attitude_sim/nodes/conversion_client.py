@@ -325,7 +325,8 @@ class ConversionClient:
             if 'euler_rates_out' in replies or not rates:
                 return True
             # The converter withholds the rates exactly where eq. 31 is singular for the
-            # angles it published.
+            # angles it published (it publishes the rates first, so mostly this check runs
+            # only when they are withheld).
             scale = math.radians(1.0) if parameters['degrees'] else 1.0
             angles = [a * scale for a in _digit_order(replies['euler_out'].vector)]
             return body_rates_to_euler_rates(angles, omega, parameters['sequence'],

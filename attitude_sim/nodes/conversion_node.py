@@ -345,7 +345,10 @@ class ConversionNode(Node):
                 f'{math.degrees(angles[1]):.6g} deg): no euler_rates_out for this message',
                 throttle_duration_sec=SINGULAR_THROTTLE_S)
             return (euler,)
-        return euler, (self._rates_out, self._to_topic(rates))
+        # Rates first: a caller waiting for both replies then mostly finds the rates there
+        # when euler_out arrives, and need not check for the singularity (see
+        # conversion_client); the order across topics is not part of the contract.
+        return (self._rates_out, self._to_topic(rates)), euler
 
 
 def spin(node):
