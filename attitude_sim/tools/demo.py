@@ -81,10 +81,14 @@ STRETCH_LIMIT_S = 30.0
 STOP_TIMEOUT_S = 5.0
 PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
                 '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
-#: Topics that carry one message per sample: a stretch is complete when each has its last one.
-PER_SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                     '/attitude/imu', '/attitude/angular_momentum', '/clock', '/torque',
-                     '/slew/error')
+#: Topics that carry one message per sample, by the process publishing them: a stretch is
+#: complete when each has its last one.
+PER_SAMPLE_TOPICS = {
+    'attitude_node': ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
+                      '/attitude/imu', '/attitude/angular_momentum', '/clock'),
+    'slew_controller': ('/torque', '/slew/error'),
+    'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
+}
 
 
 class SettlingMonitor:
@@ -307,8 +311,8 @@ class Demo:
         last whole second at or before ``end_ns``.
         """
         counts = self.recorder.counts
-        return all(counts.get(topic, 0) >= samples for topic in PER_SAMPLE_TOPICS
-                   if topic != '/torque' or 'slew_controller' in self.processes) and \
+        return all(counts.get(topic, 0) >= samples for name in self.processes
+                   for topic in PER_SAMPLE_TOPICS[name]) and \
             self._plant_status_ns >= end_ns // 1_000_000_000 * 1_000_000_000
 
     # -- monitoring ---------------------------------------------------------------------------
