@@ -12,7 +12,7 @@ scipy function, so its baseline is ``as_rotvec`` split into axis and angle.
 
 import sys
 
-from attitude_sim import rotations as rot
+from attitude_sim.core import rotations as rot
 from bench.common import microseconds_per_call, print_table
 import numpy as np
 from scipy.spatial.transform import Rotation

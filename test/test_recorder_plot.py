@@ -11,8 +11,8 @@ import math
 from pathlib import Path
 import signal
 
-from attitude_sim import plot
 from attitude_sim.nodes.attitude_node import AttitudeNode
+from attitude_sim.tools import plot
 from attitude_sim.tools.recorder import BagRecorder
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest

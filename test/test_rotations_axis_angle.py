@@ -4,7 +4,7 @@
 
 import math
 
-from attitude_sim import rotations as rot
+from attitude_sim.core import rotations as rot
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation

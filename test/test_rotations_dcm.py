@@ -5,7 +5,7 @@
 import math
 import warnings
 
-from attitude_sim import rotations as rot
+from attitude_sim.core import rotations as rot
 from attitude_sim.core.rotations._dispatch import NUMPY
 import numpy as np
 import pytest
