@@ -34,8 +34,7 @@ def test_rotation_matrix_is_scipys_and_dcm_its_transpose():
     R = rot.quaternion_to_rotation_matrix(Q[:5000])
     np.testing.assert_allclose(R, Rotation.from_quat(Q[:5000]).as_matrix(), rtol=0, atol=1e-15)
     np.testing.assert_array_equal(rot.quaternion_to_dcm(Q[:5000]), np.swapaxes(R, 1, 2))
-    # One rotation (floats, 1 - 2 (y^2 + z^2) / |q|^2) and a batch (BLAS, (w^2 + x^2 - y^2 - z^2)
-    # / |q|^2) round differently: each is within 4 ulp of the exact matrix.
+    # One rotation (plain floats) and a batch (numpy columns) run the same kernel.
     for index in range(200):
         np.testing.assert_allclose(rot.quaternion_to_dcm(Q[index]), R[index].T, rtol=0,
                                    atol=1e-15)
@@ -44,8 +43,8 @@ def test_rotation_matrix_is_scipys_and_dcm_its_transpose():
 
 
 def test_any_norm_of_q_gives_the_same_matrix_one_by_one_and_in_a_batch():
-    # Scales outside the batch path's range (|q|^2 beyond 1e+-150) go through the rescaling
-    # fallback; inside it, through the quadratic form. Rows of both kinds in one batch.
+    # Scales outside the kernels' safe range (|q| beyond 1e+-75) are rescaled by a power of two
+    # first; inside it, used as they are. Rows of both kinds in one batch.
     q = Q[:60]
     expected = rot.quaternion_to_dcm(q)
     scales = np.tile([1e-200, 1e-80, 1e-3, 7.0, 1e80, 1e200], 10)

@@ -20,7 +20,9 @@ Conventions (those of ``docs/interface.md``)
 One rotation comes in through one of the ``quaternion_from_*`` readers (each returns the unit
 quaternion, canonical sign ``w >= 0``, and a list of warnings, or raises :class:`InputError`
 with a one-line message naming what is wrong); :func:`all_representations` then derives
-everything else from that quaternion, so all outputs describe exactly the same rotation.
+everything else from that quaternion, so all outputs describe exactly the same rotation. Any
+finite numbers are read: quaternions and axes of any norm up to the largest float are
+normalised without overflow, angles of any size reduced (see :mod:`attitude_sim.core.rotations`).
 Pure numpy, no ROS.
 """
 
@@ -28,7 +30,8 @@ import math
 
 from attitude_sim.core.rotations import (axis_angle_to_quaternion, dcm_to_quaternion,
                                          EULER_SEQUENCES, euler_to_quaternion,
-                                         quaternion_canonical, quaternion_to_axis_angle,
+                                         orthonormality_error, quaternion_canonical,
+                                         quaternion_normalize, quaternion_to_axis_angle,
                                          quaternion_to_dcm, quaternion_to_euler,
                                          quaternion_to_euler_parameters,
                                          quaternion_to_rotation_matrix,
@@ -59,7 +62,7 @@ def check_sequence(sequence):
     """Return ``sequence`` as one of the 12 sequence strings or raise :class:`InputError`."""
     text = str(sequence)
     if text not in EULER_SEQUENCES:
-        raise InputError(f"unknown Euler sequence '{text}'; choose one of "
+        raise InputError(f'unknown Euler sequence {text!r}; choose one of '
                          f"{', '.join(sorted(EULER_SEQUENCES))}")
     return text
 
@@ -73,15 +76,21 @@ def _finite(name, values, count):
     return numbers
 
 
-def _unit(name, values, kind):
-    """Normalise ``values``; warn when they were not unit, refuse zero."""
-    norm = math.hypot(*values)
-    if not norm > 0.0:
+def _norm(values):
+    """Return ``|values|`` of finite floats; scaled first, so only a norm above 1.8e308 is inf."""
+    largest = max(abs(v) for v in values)
+    return largest * math.hypot(*(v / largest for v in values)) if largest else 0.0
+
+
+def _norm_warnings(name, values, kind):
+    """Refuse the zero vector; return the warning when ``values`` are not of unit norm."""
+    norm = _norm(values)
+    if norm == 0.0:
         raise InputError(f'the zero {kind} is not a rotation ({name} = {values})')
-    warnings = []
     if abs(norm - 1.0) > NORM_TOLERANCE:
-        warnings.append(f'{kind} has norm {norm:.12g}; normalised')
-    return [v / norm for v in values], warnings
+        size = f'{norm:.12g}' if norm < math.inf else 'above 1.8e308'
+        return [f'{kind} has norm {size}; normalised']
+    return []
 
 
 def _canonical(quaternion):
@@ -105,7 +114,9 @@ def quaternion_from_quaternion(values):
         Normalisation, and a note when the sign was flipped.
 
     """
-    quaternion, warnings = _unit('quaternion', _finite('quaternion', values, 4), 'quaternion')
+    values = _finite('quaternion', values, 4)
+    warnings = _norm_warnings('quaternion', values, 'quaternion')
+    quaternion = [float(v) for v in quaternion_normalize(values)]
     canonical = _canonical(quaternion)
     if canonical != quaternion:
         warnings.append('quaternion with w < 0 given; -q shown (the same rotation)')
@@ -166,8 +177,8 @@ def quaternion_from_dcm(dcm, tolerance=DCM_TOLERANCE):
 
     """
     matrix = np.array(_finite('dcm', np.ravel(dcm), 9)).reshape(3, 3)
-    error = float(np.max(np.abs(matrix @ matrix.T - np.eye(3))))
-    if error > tolerance:
+    error = orthonormality_error(matrix)  # inf if the entries' squares overflow
+    if not error <= tolerance:
         raise InputError(f'dcm is not orthonormal: max|C C^T - I| = {error:.3g} > '
                          f'{tolerance:g}')
     project = error > DCM_EXACT_TOLERANCE
@@ -203,11 +214,12 @@ def quaternion_from_axis_angle(axis, angle, degrees=False):
         Normalisation of the axis.
 
     """
-    unit_axis, warnings = _unit('axis', _finite('axis', axis, 3), 'axis')
+    axis = _finite('axis', axis, 3)
+    warnings = _norm_warnings('axis', axis, 'axis')
     (phi,) = _finite('angle', [angle], 1)
     if degrees:
         phi = math.radians(phi)
-    return _canonical(axis_angle_to_quaternion(unit_axis, phi)), warnings
+    return _canonical(axis_angle_to_quaternion(axis, phi)), warnings
 
 
 def _floats(values):

@@ -32,6 +32,9 @@ TEXT_ZERO = 1e-15
 # Python 3.11's argparse takes only -1 and -1.5 for negative numbers; '-1e-3' would be read as
 # an unknown option. Any float literal counts as a value here (no option looks like a number).
 NUMBER = re.compile(r'^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)', re.IGNORECASE)
+# Every character str.splitlines() breaks a line at, mapped to its escape: an error message
+# that quotes what was typed stays one line whatever the argument held.
+LINE_BREAKS = str.maketrans({c: repr(c)[1:-1] for c in '\n\r\v\f\x1c\x1d\x1e\x85\u2028\u2029'})
 
 EPILOG = """\
 examples:
@@ -83,7 +86,12 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):
         # argparse's usage block plus error is two screens for a typo; one line is greppable.
-        self.exit(EXIT_BAD_INPUT, f'{PROG}: error: {message} (see {PROG} --help)\n')
+        self.exit(EXIT_BAD_INPUT, f'{PROG}: error: {one_line(message)} (see {PROG} --help)\n')
+
+
+def one_line(text):
+    """Return ``text`` with its line breaks escaped (a newline becomes backslash and n)."""
+    return text.translate(LINE_BREAKS)
 
 
 def _positive(text):
@@ -219,7 +227,7 @@ def main(argv=None):
     try:
         result, options = convert(argv)
     except InputError as error:
-        print(f'{PROG}: error: {error}', file=sys.stderr)
+        print(f'{PROG}: error: {one_line(str(error))}', file=sys.stderr)
         return EXIT_BAD_INPUT
     except SystemExit as done:  # --help (0) and argparse errors (2, already printed)
         return done.code

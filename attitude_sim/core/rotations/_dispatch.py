@@ -5,50 +5,65 @@ One rotation or a batch: input coercion, the two arithmetic backends and the bat
 
 Every public function of :mod:`attitude_sim.core.rotations` accepts one rotation (``q`` of shape
 ``(4,)``, ``C`` of shape ``(3, 3)``, angles ``(3,)``) or a batch (``(N, 4)``, ``(N, 3, 3)``,
-``(N, 3)``). The formulas are written once, as *kernels*: functions ``kernel(xp, *components)``
-of scalar components that use only arithmetic (real or complex, ``+ - * / abs``) and the
-functions of the backend ``xp``.
+``(N, 3)``). Each formula is written once, as a *kernel*: a function ``kernel(xp, *components)``
+of scalar components that uses only real arithmetic (``+ - * /``, comparisons, booleans as 0
+and 1) and the functions of the backend ``xp``. That one kernel is what runs, both ways:
 
-- One rotation runs the kernel on plain Python floats with :data:`MATH` (the ``math`` module).
+- One rotation: the kernel on plain Python floats with :data:`MATH` (the ``math`` module).
   numpy's per-call overhead on arrays of 3 to 9 elements (~1 us per operation) costs far more
-  than the arithmetic, so this path creates no numpy temporaries; only the result is an array.
-  The conversions a node makes per sample (quaternion to Euler angles, DCM or rotation vector,
-  Euler angles or axis-angle to quaternion) also have a one-rotation function of their own in
-  their module: the kernel's operations with native branches (and, where that pays, its names
-  bound in a closure), about 1 us; the tests hold each to the batch path.
-- A batch runs the same kernel on numpy columns with :data:`NUMPY`, in chunks of
-  :data:`CHUNK` rows (:func:`evaluate`), so that a formula's temporaries stay in the CPU cache;
-  on 1e5 rotations that is about twice as fast as whole-column temporaries. (Quaternion to
-  matrix batches instead go through one BLAS product: see :mod:`.dcm`.)
+  than the arithmetic, so this path makes no numpy temporaries; only the result is an array.
+  :func:`plain_floats` takes a float64 array or a tuple/list of Python floats (a state tuple,
+  message fields) with a few type checks; anything else goes through :func:`rows`.
+- A batch: the kernel on numpy columns with :data:`NUMPY`, in chunks of :data:`CHUNK` rows
+  (:func:`evaluate`), so that a formula's temporaries stay in the CPU cache.
 
 Branches inside a kernel use ``xp.where`` (both sides are evaluated: a plain ``if`` for floats,
-``numpy.where`` for columns), so a kernel must keep both sides finite. Two functions of the
-numpy backend are not numpy's own, because those are scalar loops here (~10-15 ns per element
-against ~1 ns for SIMD ones): ``cos_sin`` takes both from one ``tan`` of the half angle, and
-``hypot`` is ``sqrt(a^2 + b^2)`` (and ``norm`` is ``sqrt(a^2 + b^2 + c^2)``) on inputs scaled
-so that the squares stay finite.
+``numpy.where`` for columns), so a kernel keeps both sides finite and never divides by a zero
+it does not select. Two functions of the numpy backend are not numpy's own, because those are
+scalar loops here (~10-15 ns per element against ~1 ns for SIMD ones): ``cos_sin`` takes both
+from one ``tan`` of the half angle, and ``hypot`` is ``sqrt(a^2 + b^2)`` (and ``norm`` is
+``sqrt(a^2 + b^2 + c^2)``) on inputs scaled so that the squares stay finite.
+
+Ranges: no finite input over- or underflows inside a kernel. Rows read as directions
+(quaternions, axes) with norms outside :data:`SAFE_NORM` are scaled by a power of two, which is
+exact (:func:`nonzero_rows`). Vectors a function is linear in (a vector to rotate, body rates,
+the factors of a quaternion product) whose largest entry lies outside :data:`LINEAR_RANGE` are
+split into a power of two and a part of order 1 (:func:`split_exponent`); the result is scaled
+back, and one beyond the float range is refused with :class:`OutOfRangeError` (:func:`restore`).
 
 """
 
-import cmath
 import functools
 import math
+import struct
 import types
 
 import numpy as np
 
-#: The dtype of the fast paths' inputs (compared by identity: ``a.dtype is FLOAT64``).
+#: The dtype of the cheap one-rotation inputs (compared by identity: ``a.dtype is FLOAT64``).
 FLOAT64 = np.dtype(np.float64)
 
 #: Rows with norms inside this range are used as they are (others are rescaled first): the
 #: product of two such norms can still be squared without under- or overflow.
 SAFE_NORM = (1e-75, 1e75)
 
+#: Vectors whose largest entry is inside this range go into linear kernels as they are; others
+#: are scaled by a power of two first (a kernel's products of them with factors of order 1 and
+#: up to SAFE_NORM stay finite).
+LINEAR_RANGE = (2.0 ** -500, 2.0 ** 500)
+
 #: Rows per chunk of a batch: 8192 rows x ~20 temporaries of 8 bytes stay within a core's L2.
 CHUNK = 8192
 
 # Outputs up to this many columns are written column by column (see evaluate).
 _STRIDED_WIDTH = 4
+
+_MATRIX = (3, 3)
+_PACK_MATRIX = struct.Struct('9d').pack
+
+
+class OutOfRangeError(ValueError):
+    """A finite input whose result lies beyond the float64 range (magnitude above 1.8e308)."""
 
 
 def _select(condition, if_true, if_false):
@@ -96,8 +111,8 @@ def _numpy_cos_sin(angle):
 
 
 def _numpy_hypot(a, b):
-    # numpy's hypot (and complex abs) is a scalar loop, ~15 ns per element; the kernels' inputs
-    # are scaled (norms in SAFE_NORM, rotation vectors below 1e150), so squares stay finite.
+    # numpy's hypot is a scalar loop, ~15 ns per element; the kernels' inputs are scaled (see
+    # the module docstring), so squares stay finite.
     return np.sqrt(a * a + b * b)
 
 
@@ -106,29 +121,43 @@ def _numpy_norm(a, b, c):
     return np.sqrt(a * a + b * b + c * c)
 
 
-def _numpy_rect(radius, angle):
-    cosine, sine = _numpy_cos_sin(angle)
-    out = np.empty(np.broadcast(radius, angle).shape, dtype=complex)
-    np.multiply(radius, cosine, out=out.real)
-    np.multiply(radius, sine, out=out.imag)
-    return out
-
-
 #: Backend for one rotation: plain floats and the ``math`` module.
 MATH = types.SimpleNamespace(
     cos_sin=_cos_sin, sqrt=math.sqrt, atan2=math.atan2, hypot=math.hypot, norm=math.hypot,
-    modulus=abs, fabs=abs, largest=max, phase=cmath.phase, rect=cmath.rect,
-    where=_select, first_nonzero=_first_nonzero, argmax=_argmax, choose=_choose)
+    fabs=abs, largest=max, where=_select, first_nonzero=_first_nonzero,
+    argmax=_argmax, choose=_choose)
 
 #: Backend for a batch: numpy columns. ``choose(index, builders, arguments)`` returns
 #: ``builders[index](*arguments)`` per row: ``MATH`` calls only the chosen builder, ``NUMPY``
 #: calls them all and picks per row.
 NUMPY = types.SimpleNamespace(
     cos_sin=_numpy_cos_sin, sqrt=np.sqrt, atan2=np.arctan2, hypot=_numpy_hypot,
-    norm=_numpy_norm, modulus=lambda z: _numpy_hypot(z.real, z.imag),
-    fabs=np.abs, largest=lambda *values: functools.reduce(np.maximum, values), phase=np.angle,
-    rect=_numpy_rect, where=np.where, first_nonzero=_numpy_first_nonzero,
+    norm=_numpy_norm, fabs=np.abs,
+    largest=lambda *values: functools.reduce(np.maximum, values), where=np.where,
+    first_nonzero=_numpy_first_nonzero,
     argmax=lambda values: np.argmax(np.stack(values), axis=0), choose=_choose_columns)
+
+
+def plain_floats(value, shape):
+    """
+    Return one item's entries as Python floats (row-major), if that is cheap; else None.
+
+    Cheap: a float64 array of exactly ``shape``, a Python float for shape ``()``, or (for a
+    vector shape) a tuple or list of that many Python floats, which is returned as it is.
+    Anything else (other dtypes, nested lists, numpy scalars, batches) is for :func:`rows`.
+    """
+    kind = type(value)
+    if kind is float:
+        return [value] if shape == () else None
+    if kind is np.ndarray:
+        if value.dtype is FLOAT64 and value.shape == shape:
+            return value.tolist() if len(shape) == 1 else value.ravel().tolist()
+    elif (kind is tuple or kind is list) and len(shape) == 1 and len(value) == shape[0]:
+        for entry in value:
+            if type(entry) is not float:
+                return None
+        return value
+    return None
 
 
 def rows(value, shape, name):
@@ -147,10 +176,10 @@ def rows(value, shape, name):
     if type(value) is not np.ndarray or value.dtype is not FLOAT64:
         try:
             value = np.asarray(value, dtype=float)
-        except (TypeError, ValueError) as error:
+        except (TypeError, ValueError, OverflowError) as error:
             raise ValueError(f'{name} must be an array of real numbers: {error}') from None
     if value.shape == shape:
-        return (value.tolist() if len(shape) == 1 else value.ravel().tolist()), None
+        return value.ravel().tolist(), None
     if value.ndim == len(shape) + 1 and value.shape[1:] == shape:
         return value.reshape(value.shape[0], math.prod(shape)), value.shape[0]
     dims = ', '.join(str(d) for d in shape)
@@ -160,18 +189,27 @@ def rows(value, shape, name):
     raise ValueError(f'{name} must have shape {expected}; got {value.shape}')
 
 
-def finite_rows(value, shape, name):
-    """:func:`rows`, refusing NaN and infinity with a ValueError naming ``name``."""
-    values, count = rows(value, shape, name)
+def _refuse_non_finite(values, count, name, what=''):
+    """Raise a ValueError naming ``name`` (and the first bad row) unless all is finite."""
     if count is None:
         # sum() is NaN or inf if an entry is (or if huge entries overflow: then look closer).
         if not math.isfinite(sum(values)) and not all(map(math.isfinite, values)):
-            raise ValueError(f'{name} has non-finite entries: {values}')
+            raise ValueError(f'{name} has non-finite entries {list(values)}' + (
+                f': not a {what}' if what else ''))
     elif not np.isfinite(values).all():  # one pass over the batch when all is well
         bad = ~np.isfinite(values).all(axis=1)
         index = int(np.argmax(bad))
         raise ValueError(f'{name}: {int(bad.sum())} of {count} rows have non-finite entries '
                          f'(first at index {index}: {values[index].tolist()})')
+
+
+def finite_rows(value, shape, name):
+    """:func:`rows`, refusing NaN and infinity with a ValueError naming ``name``."""
+    values = plain_floats(value, shape)
+    count = None
+    if values is None:
+        values, count = rows(value, shape, name)
+    _refuse_non_finite(values, count, name)
     return values, count
 
 
@@ -179,20 +217,24 @@ def nonzero_rows(value, shape, name, what):
     """
     :func:`finite_rows` that also refuses rows of zero norm (``what`` names the row).
 
-    Rows with norms outside :data:`SAFE_NORM` are divided by their norm, so kernels may form
-    ``|v|^2`` (and ``|p|^2 |q|^2``) freely; the direction is unchanged.
+    Rows with norms outside :data:`SAFE_NORM` are scaled by a power of two (exact: the
+    direction is unchanged, whatever the norm, up to the largest float), so kernels may form
+    ``|v|^2`` (and ``|p|^2 |q|^2``) freely.
 
     """
+    values = plain_floats(value, shape)
+    if values is not None and SAFE_NORM[0] < math.hypot(*values) < SAFE_NORM[1]:
+        return values, None  # the common case, in one range check (NaN and inf fail it)
     values, count = rows(value, shape, name)
     if count is None:
-        norm = math.hypot(*values)  # NaN or inf if any entry is; never over/underflows itself
-        if not SAFE_NORM[0] < norm < SAFE_NORM[1]:
-            if not math.isfinite(norm):
-                raise ValueError(f'{name} has non-finite entries {list(values)}: not a {what}')
-            if norm == 0.0:
-                raise ValueError(f'{name} has zero norm: not a {what}')
-            values = [v / norm for v in values]
-        return values, count
+        if SAFE_NORM[0] < math.hypot(*values) < SAFE_NORM[1]:
+            return values, None
+        _refuse_non_finite(values, None, name, what)
+        largest = max(map(abs, values))
+        if largest == 0.0:
+            raise ValueError(f'{name} has zero norm: not a {what}')
+        exponent = math.frexp(largest)[1]
+        return [math.ldexp(v, -exponent) for v in values], None
     # NaN or inf anywhere makes min() or max() of the squared norms fail the range test; only
     # then is each row looked at (two reductions instead of a sqrt, two compares and any()).
     # The squares summed by BLAS: as fast as einsum for 4 columns, 1.7x faster for 3.
@@ -200,19 +242,68 @@ def nonzero_rows(value, shape, name, what):
         squares = np.square(values) @ np.ones(values.shape[1])
     if count == 0 or squares.min() > SAFE_NORM[0] ** 2 and squares.max() < SAFE_NORM[1] ** 2:
         return values, count
-    norm = np.sqrt(squares)
-    unsafe = ~((norm > SAFE_NORM[0]) & (norm < SAFE_NORM[1]))
-    if unsafe.any():
-        norm = np.array([math.hypot(*row) for row in values[unsafe].tolist()])
-        refused = ~((norm > 0.0) & (norm < math.inf))
-        if refused.any():
-            index = int(np.flatnonzero(unsafe)[np.argmax(refused)])
-            raise ValueError(f'{name}: {int(refused.sum())} of {count} rows have zero norm or '
-                             f'non-finite entries (first at index {index}: '
-                             f'{values[index].tolist()}): not a {what}')
-        values = values.copy()
-        values[unsafe] /= norm[:, None]
+    unsafe = ~((squares > SAFE_NORM[0] ** 2) & (squares < SAFE_NORM[1] ** 2))
+    largest = np.max(np.abs(values[unsafe]), axis=1)
+    refused = ~((largest > 0.0) & (largest < math.inf))  # zero, or a NaN or inf entry
+    if refused.any():
+        index = int(np.flatnonzero(unsafe)[np.argmax(refused)])
+        raise ValueError(f'{name}: {int(refused.sum())} of {count} rows have zero norm or '
+                         f'non-finite entries (first at index {index}: '
+                         f'{values[index].tolist()}): not a {what}')
+    values = values.copy()
+    values[unsafe] = np.ldexp(values[unsafe], -np.frexp(largest)[1][:, None])
     return values, count
+
+
+def split_exponent(values, count):
+    """
+    Split finite vectors into ``(mantissas, exponents)``: ``values = mantissas * 2**exponents``.
+
+    Vectors whose largest entry lies in :data:`LINEAR_RANGE` (and zero) keep exponent 0; the
+    others are scaled exactly to a largest entry in [0.5, 1). ``exponents`` is an int for one
+    item, an int array of shape ``(N,)`` for a batch.
+    """
+    if count is None:
+        largest = max(map(abs, values))
+        if LINEAR_RANGE[0] < largest < LINEAR_RANGE[1] or largest == 0.0:
+            return values, 0
+        exponent = math.frexp(largest)[1]
+        return [math.ldexp(v, -exponent) for v in values], exponent
+    exponents = np.zeros(count, dtype=int)
+    if count == 0:
+        return values, exponents
+    largest = np.max(np.abs(values), axis=1)
+    outside = (largest != 0.0) & ~((largest > LINEAR_RANGE[0]) & (largest < LINEAR_RANGE[1]))
+    if outside.any():
+        exponents[outside] = np.frexp(largest[outside])[1]
+        values = np.ldexp(values, -exponents[:, None])
+    return values, exponents
+
+
+def restore(result, exponents, what):
+    """
+    Undo :func:`split_exponent` on a result linear in the split input: ``result * 2**exponents``.
+
+    ``result`` is a float array (one item or ``(N, ...)``). Raises :class:`OutOfRangeError`
+    (naming ``what`` and the first row) if a value lies beyond the float range.
+    """
+    if np.ndim(exponents) == 0:
+        if exponents == 0:
+            return result
+        with np.errstate(over='ignore'):  # refused just below
+            result = np.ldexp(result, exponents)
+        if not np.isfinite(result).all():
+            raise OutOfRangeError(f'{what} lies beyond the float range (|x| > 1.8e308)')
+        return result
+    if not exponents.any():
+        return result
+    with np.errstate(over='ignore'):
+        result = np.ldexp(result, exponents.reshape((-1,) + (1,) * (result.ndim - 1)))
+    bad = ~np.isfinite(result.reshape(len(result), -1)).all(axis=1)
+    if bad.any():
+        raise OutOfRangeError(f'{what}: {int(bad.sum())} of {len(result)} rows lie beyond the '
+                              f'float range (first at index {int(np.argmax(bad))})')
+    return result
 
 
 def common_count(*named_counts):
@@ -240,7 +331,7 @@ def evaluate(kernel, inputs, widths, count):
         Returns a flat tuple of output columns (arrays of the chunk's length, or scalars).
     inputs : sequence
         Each a batch array ``(count, k)`` from :func:`rows` (passed as ``k`` columns) or a
-        tuple of floats (one item broadcast over the batch).
+        sequence of floats (one item broadcast over the batch).
     widths : sequence of int
         Columns per output; the kernel's outputs fill them in order.
     count : int
@@ -275,17 +366,11 @@ def evaluate(kernel, inputs, widths, count):
     return outputs
 
 
-def single(flat, shapes):
-    """Split one item's flat kernel output into a float (shape ``()``) or array per shape."""
-    if len(shapes) == 1 and len(shapes[0]) == 1:
-        return [np.array(flat)]
-    results, start = [], 0
-    for shape in shapes:
-        width = math.prod(shape)
-        part = flat[start:start + width]
-        results.append(float(part[0]) if not shape else np.array(part).reshape(shape))
-        start += width
-    return results
+def matrix_of(entries):
+    """Return one 3x3 float64 array of nine row-major floats (writable, C-contiguous)."""
+    # An array over the nine packed entries: numpy's cheapest 3x3 of nine Python floats
+    # (np.array followed by reshape makes two arrays).
+    return np.ndarray(_MATRIX, FLOAT64, bytearray(_PACK_MATRIX(*entries)))
 
 
 def run(kernel, inputs, shapes, names=None):
@@ -299,13 +384,26 @@ def run(kernel, inputs, shapes, names=None):
     """
     if len(inputs) == 1:
         values, count = inputs[0]
-        if count is None:
-            return single(kernel(MATH, *values), shapes)
     else:
         names = names or [f'argument {index + 1}' for index in range(len(inputs))]
         count = common_count(*((name, n) for name, (_, n) in zip(names, inputs)))
-        if count is None:
-            return single(kernel(MATH, *(v for values, _ in inputs for v in values)), shapes)
-    outputs = evaluate(kernel, [values for values, _ in inputs],
+        values = [v for item, _ in inputs for v in item] if count is None else None
+    if count is None:
+        return single(kernel(MATH, *values), shapes)
+    outputs = evaluate(kernel, [item for item, _ in inputs],
                        [math.prod(shape) for shape in shapes], count)
     return [output.reshape((count,) + shape) for output, shape in zip(outputs, shapes)]
+
+
+def single(flat, shapes):
+    """Split one item's flat kernel output into a float (shape ``()``) or array per shape."""
+    if len(shapes) == 1 and shapes[0]:
+        return [matrix_of(flat) if shapes[0] == _MATRIX else np.array(flat)]
+    results, start = [], 0
+    for shape in shapes:
+        width = math.prod(shape)
+        part = flat[start:start + width]
+        results.append(float(part[0]) if not shape else
+                       matrix_of(part) if shape == _MATRIX else np.array(part))
+        start += width
+    return results

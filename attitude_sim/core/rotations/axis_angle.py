@@ -19,15 +19,17 @@ Conversions to axis-angle return ``phi`` in [0, pi] and a *regime*:
 
 These three formulas are exactly Shepperd's largest-component branches for the quaternion
 (``(C^T - C)`` gives ``4 w (x, y, z)``, the diagonal gives ``4 a_i^2``), so a matrix is read
-through :func:`dcm_to_quaternion` and the angle is ``phi = 2 atan2(|epsilon|, eta)``: no ``acos``
-of the trace, so the axis and angle keep full accuracy within 1e-9 rad of either end.
+through :func:`dcm_to_quaternion` (as its nearest rotation: see :mod:`.dcm`) and the angle is
+``phi = 2 atan2(|epsilon|, eta)``: no ``acos`` of the trace, so the axis and angle keep full
+accuracy within 1e-9 rad of either end. The rotation vector ``a phi`` is built from the same
+axis and angle (:func:`axis_angle_parts_kernel`), so it follows the same rule at pi.
 
 """
 
 import math
 
 from attitude_sim.core.rotations import _dispatch
-from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations._dispatch import MATH
 from attitude_sim.core.rotations.dcm import checked_matrices, shepperd_kernel
 from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
@@ -48,22 +50,36 @@ _REGIME_NAMES = np.array(REGIMES)
 _V = (3,)
 
 
-def quaternion_axis_angle_kernel(xp, x, y, z, w):
-    """Return axis, angle and regime code (index into :data:`REGIMES`) of any non-zero ``q``."""
+def axis_angle_parts_kernel(xp, x, y, z, w):
+    """
+    Return the unit axis, ``phi`` and the half-turn flag of any non-zero ``q``.
+
+    ``phi`` in [0, pi] (``q`` or ``-q``, whichever has ``w >= 0``); within
+    :data:`PHI_PI_TOLERANCE` of pi: ``phi = pi`` and the axis has the canonical sign. The axis is
+    ``(0, 0, 0)`` for the identity; the zero regime is the caller's (the rotation vector needs
+    none).
+    """
     # Booleans act as 0/1 below: a branch without a call where both sides are exact.
     sign = 1.0 - 2.0 * (w < 0.0)  # q and -q: take w >= 0, so that phi <= pi
     norm = xp.norm(x, y, z)
     angle = 2.0 * xp.atan2(norm, w * sign)
-    zero = angle < PHI_ZERO_TOLERANCE
     half_turn = math.pi - angle < PHI_PI_TOLERANCE
-    scale = sign / xp.where(zero, 1.0, norm)
+    scale = sign / (norm + (norm == 0.0))
     ax, ay, az = x * scale, y * scale, z * scale
     leading = xp.where(xp.fabs(ax) > _SIGN_TOLERANCE, ax,
                        xp.where(xp.fabs(ay) > _SIGN_TOLERANCE, ay, az))
-    # At pi, flip to the canonical sign; at zero, axis (1, 0, 0) and angle 0 (+ 0.0: no -0.0).
-    flip = (1.0 - 2.0 * (half_turn & (leading < 0.0))) * (1.0 - zero)
-    return (ax * flip + zero, ay * flip + 0.0, az * flip + 0.0,
-            xp.where(half_turn, math.pi, angle * (1.0 - zero)), zero + 2.0 * half_turn)
+    flip = 1.0 - 2.0 * (half_turn & (leading < 0.0))  # at pi, flip to the canonical sign
+    return ax * flip, ay * flip, az * flip, xp.where(half_turn, math.pi, angle), half_turn
+
+
+def quaternion_axis_angle_kernel(xp, x, y, z, w):
+    """Return axis, angle and regime code (index into :data:`REGIMES`) of any non-zero ``q``."""
+    ax, ay, az, angle, half_turn = axis_angle_parts_kernel(xp, x, y, z, w)
+    # At zero, axis (1, 0, 0) and angle 0 (+ 0.0: no -0.0).
+    zero = angle < PHI_ZERO_TOLERANCE
+    keep = 1.0 - zero
+    return (ax * keep + zero, ay * keep + 0.0, az * keep + 0.0, angle * keep,
+            zero + 2.0 * half_turn)
 
 
 def axis_angle_quaternion_kernel(xp, ax, ay, az, angle):
@@ -105,44 +121,11 @@ def _composite_kernel(xp, a1x, a1y, a1z, angle1, a2x, a2y, a2z, angle2):
     return quaternion_axis_angle_kernel(xp, *e3, w3)[:4]
 
 
-def _single_axis_angle(x, y, z, w):
-    """
-    Run :func:`quaternion_axis_angle_kernel` on one quaternion with native branches.
-
-    The fast path for one rotation: the same operations without the backend's ``where`` calls.
-    """
-    sign = -1.0 if w < 0.0 else 1.0
-    norm = math.hypot(x, y, z)
-    angle = 2.0 * math.atan2(norm, w * sign)
-    if angle < PHI_ZERO_TOLERANCE:
-        return np.array((1.0, 0.0, 0.0)), 0.0, 'zero'
-    scale = sign / norm
-    ax, ay, az = x * scale, y * scale, z * scale
-    if math.pi - angle < PHI_PI_TOLERANCE:
-        leading = ax if abs(ax) > _SIGN_TOLERANCE else ay if abs(ay) > _SIGN_TOLERANCE else az
-        flip = -1.0 if leading < 0.0 else 1.0
-        return np.array((ax * flip + 0.0, ay * flip + 0.0, az * flip + 0.0)), math.pi, 'pi'
-    return np.array((ax + 0.0, ay + 0.0, az + 0.0)), angle, 'general'
-
-
-def _single_axis_angle_to_quaternion(axis, angle):
-    """Return the quaternion of one float64 axis and a float angle, or None (general path)."""
-    if (type(axis) is not np.ndarray or axis.shape != _V or axis.dtype is not FLOAT64
-            or not isinstance(angle, float) or not math.isfinite(angle)):
-        return None
-    ax, ay, az = axis.tolist()
-    norm = math.hypot(ax, ay, az)
-    if not SAFE_NORM[0] < norm < SAFE_NORM[1]:
-        return None
-    # The kernel's operations, with the norm of the range check (a tenth of the time).
-    half = 0.5 * angle
-    scale = math.sin(half) / norm
-    return np.array((ax * scale, ay * scale, az * scale, math.cos(half)))
+def _one_axis_angle(ax, ay, az, angle, regime):
+    return np.array((ax, ay, az)), angle, REGIMES[int(regime)]
 
 
 def _axis_angle_result(axis, angle, regime):
-    if axis.ndim == 1:
-        return axis, angle, REGIMES[int(regime)]
     return axis, angle, _REGIME_NAMES[regime.astype(np.intp)]
 
 
@@ -177,7 +160,7 @@ def quaternion_to_axis_angle(q):
     """
     values, count = checked_quaternions(q)
     if count is None:
-        return _single_axis_angle(*values)
+        return _one_axis_angle(*quaternion_axis_angle_kernel(MATH, *values))
     return _axis_angle_result(*_dispatch.run(quaternion_axis_angle_kernel, ((values, count),),
                                              (_V, (), ())))
 
@@ -205,8 +188,7 @@ def dcm_to_axis_angle(C):
     """
     values, count = checked_matrices(C, 'C')
     if count is None:
-        x, y, z, w = shepperd_kernel(MATH, *values)  # R(q') = C, so q = conj(q')
-        return _single_axis_angle(-x, -y, -z, w)
+        return _one_axis_angle(*_dcm_axis_angle_kernel(MATH, *values))
     return _axis_angle_result(*_dispatch.run(_dcm_axis_angle_kernel, ((values, count),),
                                              (_V, (), ())))
 
@@ -259,11 +241,11 @@ def axis_angle_to_quaternion(axis, angle):
         Zero or non-finite axis, non-finite angle.
 
     """
-    fast = _single_axis_angle_to_quaternion(axis, angle)
-    if fast is not None:
-        return fast
-    return _dispatch.run(axis_angle_quaternion_kernel, _axis_angle_inputs(axis, angle),
-                         ((4,),), ('axis', 'angle'))[0]
+    (axis_values, axis_count), (angle_values, angle_count) = inputs = _axis_angle_inputs(
+        axis, angle)
+    if axis_count is None and angle_count is None:
+        return np.array(axis_angle_quaternion_kernel(MATH, *axis_values, *angle_values))
+    return _dispatch.run(axis_angle_quaternion_kernel, inputs, ((4,),), ('axis', 'angle'))[0]
 
 
 def composite_axis_angle(axis1, angle1, axis2, angle2):

@@ -8,13 +8,25 @@ direction cosine matrix is its transpose, ``C = ^B Q ^I = R^T`` (inertial to bod
 accepted as a rotation when ``max|C C^T - I| <= tolerance`` and ``det C > 0``; every function
 that reads a matrix checks this (:func:`validate_dcm` can project onto the rotations instead).
 
+A matrix accepted within the tolerance is read as the rotation nearest to it (the orthogonal
+polar factor: the nearest in the Frobenius norm, ``U V^T`` for ``C = U S V^T``). Noise that
+makes a matrix non-orthonormal would otherwise move Shepperd's quaternion by about as much as
+the noise, and near a singularity (gimbal lock, phi = 0 or pi) that decides whether the
+attitude is flagged: a DCM at 3-2-1 pitch 90 deg with 4e-10 of noise on ``C13`` would come back
+unflagged, with a yaw and roll of +-2.6 rad of which only the difference means anything. So the
+conversions from a matrix first take one step of the polar iteration, ``C <- (3 I - C C^T) C / 2``,
+when ``max|C C^T - I|`` exceeds :data:`NEAREST_ROTATION_THRESHOLD`: for ``C = P Q`` with ``P``
+symmetric and within ``e`` of ``I`` the step leaves ``Q`` with an error of ``(3/2) e^2``, below
+1e-18 for any accepted matrix. Their singularity flags then use the same tolerances as
+quaternion input, applied to that rotation (the rotation a matrix approximates is the one it
+stands for; noise that is itself a rotation cannot be told from one, as for a quaternion).
+
 """
 
 import math
-import struct
 
 from attitude_sim.core.rotations import _dispatch
-from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations._dispatch import MATH
 from attitude_sim.core.rotations.quaternion import canonical_kernel, checked_quaternions
 import numpy as np
 
@@ -22,6 +34,10 @@ import numpy as np
 #: largest accepted ``max|C C^T - I|``. Round-off of products of a few rotations is ~1e-15;
 #: matrices typed with 6 to 10 digits miss by far more and must be projected explicitly.
 ORTHONORMALITY_TOLERANCE = 1e-9
+
+#: max|C C^T - I| above which a matrix is replaced by its nearest rotation before it is
+#: converted (see the module docstring); below it, the step would change entries by round-off.
+NEAREST_ROTATION_THRESHOLD = 1e-14
 
 _M = (3, 3)
 
@@ -32,11 +48,7 @@ class NotARotationError(ValueError):
 
 def rotation_matrix_kernel(xp, x, y, z, w):
     """Entries of ``R(q)``, row-major, for any non-zero ``q`` (normalised by ``2 / |q|^2``)."""
-    return _rotation_matrix_entries(x, y, z, w, 2.0 / (x * x + y * y + z * z + w * w))
-
-
-def _rotation_matrix_entries(x, y, z, w, scale):
-    # scale = 2 / |q|^2, from the caller (the single path has |q| from its range check).
+    scale = 2.0 / (x * x + y * y + z * z + w * w)
     xs, ys, zs = x * scale, y * scale, z * scale
     xx, yy, zz = x * xs, y * ys, z * zs
     xy, xz, yz = x * ys, x * zs, y * zs
@@ -47,8 +59,9 @@ def _rotation_matrix_entries(x, y, z, w, scale):
 
 
 def dcm_kernel(xp, x, y, z, w):
-    """Entries of ``C(q) = R(q)^T = R(conj(q))``, row-major."""
-    return rotation_matrix_kernel(xp, -x, -y, -z, w)
+    """Entries of ``C(q) = R(q)^T``, row-major."""
+    # R(conj(q)) = R(-x, -y, -z, w) = R(x, y, z, -w): R is even in q (one negation, not three).
+    return rotation_matrix_kernel(xp, x, y, z, -w)
 
 
 # Shepperd's method: four formulas for 4 q_m q, each exact when its |q_m| is the largest
@@ -84,17 +97,33 @@ def _dcm_quaternion_kernel(xp, *c):
     return canonical_kernel(xp, -x, -y, -z, w)
 
 
-def _orthonormality_kernel(xp, c00, c01, c02, c10, c11, c12, c20, c21, c22):
-    # max|C C^T - I| over the six distinct entries, and det C = r0 . (r1 x r2).
-    deviation = xp.largest(xp.fabs(c00 * c00 + c01 * c01 + c02 * c02 - 1.0),
-                           xp.fabs(c10 * c10 + c11 * c11 + c12 * c12 - 1.0),
-                           xp.fabs(c20 * c20 + c21 * c21 + c22 * c22 - 1.0),
-                           xp.fabs(c00 * c10 + c01 * c11 + c02 * c12),
-                           xp.fabs(c00 * c20 + c01 * c21 + c02 * c22),
-                           xp.fabs(c10 * c20 + c11 * c21 + c12 * c22))
+def _gram_kernel(xp, c00, c01, c02, c10, c11, c12, c20, c21, c22):
+    """Return the six distinct entries of ``G = C C^T``: ``g00, g11, g22, g01, g02, g12``."""
+    return (c00 * c00 + c01 * c01 + c02 * c02, c10 * c10 + c11 * c11 + c12 * c12,
+            c20 * c20 + c21 * c21 + c22 * c22, c00 * c10 + c01 * c11 + c02 * c12,
+            c00 * c20 + c01 * c21 + c02 * c22, c10 * c20 + c11 * c21 + c12 * c22)
+
+
+def _orthonormality_kernel(xp, *c):
+    # max|C C^T - I| over the six distinct entries, and det C = r0 . (r1 x r2). (Entries whose
+    # squares overflow make a diagonal term inf, so the maximum is inf or NaN: refused.)
+    g00, g11, g22, g01, g02, g12 = _gram_kernel(xp, *c)
+    deviation = xp.largest(xp.fabs(g00 - 1.0), xp.fabs(g11 - 1.0), xp.fabs(g22 - 1.0),
+                           xp.fabs(g01), xp.fabs(g02), xp.fabs(g12))
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = c
     determinant = (c00 * (c11 * c22 - c12 * c21) - c01 * (c10 * c22 - c12 * c20)
                    + c02 * (c10 * c21 - c11 * c20))
     return deviation, determinant
+
+
+def _nearest_rotation_kernel(xp, *c):
+    # One step of the polar iteration, C (3 I - C^T C) / 2 = A C with A = (3 I - C C^T) / 2.
+    g00, g11, g22, g01, g02, g12 = _gram_kernel(xp, *c)
+    a = ((1.5 - 0.5 * g00, -0.5 * g01, -0.5 * g02),
+         (-0.5 * g01, 1.5 - 0.5 * g11, -0.5 * g12),
+         (-0.5 * g02, -0.5 * g12, 1.5 - 0.5 * g22))
+    return tuple(a[i][0] * c[j] + a[i][1] * c[3 + j] + a[i][2] * c[6 + j]
+                 for i in range(3) for j in range(3))
 
 
 def _defects(deviation, determinant, tolerance, check_orthonormal=True):
@@ -110,11 +139,13 @@ def _defects(deviation, determinant, tolerance, check_orthonormal=True):
 
 
 def checked_matrices(matrix, name='C', tolerance=ORTHONORMALITY_TOLERANCE,
-                     check_orthonormal=True):
+                     check_orthonormal=True, nearest=True):
     """
     Coerce ``matrix`` to one 3x3 or a batch of row-major entries; refuse non-rotations.
 
-    Returns ``(values, count)`` as :func:`_dispatch.rows`.
+    Returns ``(values, count)`` as :func:`_dispatch.rows`; with ``nearest``, each matrix
+    farther than :data:`NEAREST_ROTATION_THRESHOLD` from orthonormal is replaced by its
+    nearest rotation (see the module docstring).
 
     Raises
     ------
@@ -123,9 +154,9 @@ def checked_matrices(matrix, name='C', tolerance=ORTHONORMALITY_TOLERANCE,
         False), or ``det <= 0``; the message names the first offending matrix and its defect.
 
     """
-    if type(matrix) is np.ndarray and matrix.shape == _M and matrix.dtype is FLOAT64:
-        values, count = matrix.ravel().tolist(), None  # inlined: every one-matrix call
-    else:
+    values = _dispatch.plain_floats(matrix, _M)
+    count = None
+    if values is None:
         values, count = _dispatch.rows(matrix, _M, name)
     if count is None:
         # sum() is NaN or inf if any entry is (or if huge entries overflow: then the
@@ -133,24 +164,45 @@ def checked_matrices(matrix, name='C', tolerance=ORTHONORMALITY_TOLERANCE,
         if not math.isfinite(sum(values)) and not all(map(math.isfinite, values)):
             raise NotARotationError(f'{name} has non-finite entries: {values}')
         deviation, determinant = _orthonormality_kernel(MATH, *values)
-        if (deviation <= tolerance or not check_orthonormal) and determinant > 0.0:
-            return values, count
-        reasons = _defects(deviation, determinant, tolerance, check_orthonormal)
-        raise NotARotationError(f'{name} is not a rotation matrix: {reasons}')
+        if not ((deviation <= tolerance or not check_orthonormal) and determinant > 0.0):
+            reasons = _defects(deviation, determinant, tolerance, check_orthonormal)
+            raise NotARotationError(f'{name} is not a rotation matrix: {reasons}')
+        if nearest and deviation > NEAREST_ROTATION_THRESHOLD:
+            values = _nearest_rotation_kernel(MATH, *values)
+        return values, count
     with np.errstate(invalid='ignore', over='ignore'):  # non-finite rows are reported below
         deviation, determinant = _dispatch.evaluate(_orthonormality_kernel, (values,), (1, 1),
                                                     count)
+    deviation, determinant = deviation[:, 0], determinant[:, 0]
     finite = np.isfinite(values).all(axis=1)
-    bad = ~(finite & (determinant[:, 0] > 0.0))
+    bad = ~(finite & (determinant > 0.0))
     if check_orthonormal:
-        bad |= ~(deviation[:, 0] <= tolerance)
+        bad |= ~(deviation <= tolerance)
     if bad.any():
         index = int(np.argmax(bad))
         reasons = 'non-finite entries' if not finite[index] else _defects(
-            deviation[index, 0], determinant[index, 0], tolerance, check_orthonormal)
+            deviation[index], determinant[index], tolerance, check_orthonormal)
         raise NotARotationError(f'{name}: {int(bad.sum())} of {count} matrices are not rotations '
                                 f'(first at index {index}: {reasons})')
+    noisy = deviation > NEAREST_ROTATION_THRESHOLD if nearest else None
+    if nearest and noisy.any():
+        values = values.copy()
+        values[noisy] = _dispatch.evaluate(_nearest_rotation_kernel, (values[noisy],), (9,),
+                                           int(noisy.sum()))[0]
     return values, count
+
+
+def orthonormality_error(C):
+    """
+    Return ``max|C C^T - I|`` of one matrix (a float) or a batch (shape ``(N,)``).
+
+    Non-finite entries, or entries whose squares overflow, give ``inf``.
+    """
+    values, count = _dispatch.rows(C, _M, 'C')
+    with np.errstate(invalid='ignore', over='ignore'):
+        deviation = _dispatch.run(_orthonormality_kernel, ((values, count),), ((), ()))[0]
+    return np.where(np.isnan(deviation), math.inf, deviation) if count is not None else (
+        deviation if deviation == deviation else math.inf)  # NaN: overflowed or non-finite
 
 
 def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
@@ -180,7 +232,8 @@ def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
         ``det = 0`` or non-finite entries; for a batch, how many and the first index.
 
     """
-    values, count = checked_matrices(C, 'C', tolerance, check_orthonormal=not project)
+    values, count = checked_matrices(C, 'C', tolerance, check_orthonormal=not project,
+                                     nearest=False)
     matrices = np.array(values).reshape(_M) if count is None else values.reshape(-1, 3, 3)
     if not project:
         return matrices
@@ -188,107 +241,12 @@ def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
     return u @ vt
 
 
-# R(q) as ten products p = (xx, yy, zz, ww, xy, xz, yz, wx, wy, wz) times a constant 10 x 9
-# matrix, over |q|^2: R00 = (ww + xx - yy - zz) / |q|^2, R01 = 2 (xy - wz) / |q|^2, ... A batch
-# then costs 4 numpy operations for the products and one BLAS product that also writes the
-# (N, 9) rows in place (a column-wise kernel costs 1.8x as much, half of it storing 9 strided
-# columns). C(q) = R(conj(q)) flips the signs of the w products.
-_PRODUCTS = ('xx', 'yy', 'zz', 'ww', 'xy', 'xz', 'yz', 'wx', 'wy', 'wz')
-_R_ENTRIES = (
-    {'ww': 1, 'xx': 1, 'yy': -1, 'zz': -1}, {'xy': 2, 'wz': -2}, {'xz': 2, 'wy': 2},
-    {'xy': 2, 'wz': 2}, {'ww': 1, 'xx': -1, 'yy': 1, 'zz': -1}, {'yz': 2, 'wx': -2},
-    {'xz': 2, 'wy': -2}, {'yz': 2, 'wx': 2}, {'ww': 1, 'xx': -1, 'yy': -1, 'zz': 1})
-
-
-def _quadratic_form(conjugate):
-    form = np.zeros((len(_PRODUCTS), len(_R_ENTRIES)))
-    for column, entry in enumerate(_R_ENTRIES):
-        for product, coefficient in entry.items():
-            flip = -1 if conjugate and product.startswith('w') and product != 'ww' else 1
-            form[_PRODUCTS.index(product), column] = flip * coefficient
-    return form
-
-
-_R_FORM, _C_FORM = _quadratic_form(False), _quadratic_form(True)
-
-
-def _quadratic_chunk(c, form, products, inverse, out):
-    # c: the chunk's quaternions as 4 (strided) rows; multiplying strided rows beats copying.
-    p = products[:, :c.shape[1]]
-    np.multiply(c, c, out=p[:4])
-    np.multiply(c[0], c[1:3], out=p[4:6])
-    np.multiply(c[1], c[2], out=p[6])
-    np.multiply(c[3], c[:3], out=p[7:])
-    np.divide(1.0, np.add.reduce(p[:4], axis=0, out=inverse), out=inverse)
-    p *= inverse
-    np.matmul(p.T, form, out=out)
-
-
-def _quadratic_matrices(q, form, check_norms):
-    """
-    ``R(q)`` or ``C(q)`` (by ``form``) of a float64 ``(N, 4)`` batch, ``(N, 3, 3)``.
-
-    With ``check_norms``, returns None if a quaternion's squared norm is non-finite or outside
-    ``SAFE_NORM**2`` (the caller then refuses or rescales it).
-    """
-    count = len(q)
-    matrices = np.empty((count, 9))
-    products = np.empty((len(_PRODUCTS), min(_dispatch.CHUNK, count)))
-    inverse_norms = np.empty(count)  # 1 / |q|^2, checked once at the end
-    with np.errstate(over='ignore', divide='ignore', invalid='ignore'):  # refused below
-        for start in range(0, count, _dispatch.CHUNK):
-            _quadratic_chunk(q[start:start + _dispatch.CHUNK].T, form, products,
-                             inverse_norms[start:start + _dispatch.CHUNK],
-                             matrices[start:start + _dispatch.CHUNK])
-    # |q|^2 within SAFE_NORM**2 <=> 1 / |q|^2 within (1 / SAFE_NORM[1]**2, 1 / SAFE_NORM[0]**2).
-    if check_norms and count and not (inverse_norms.min() > 1.0 / SAFE_NORM[1] ** 2
-                                      and inverse_norms.max() < 1.0 / SAFE_NORM[0] ** 2):
-        return None
-    return matrices.reshape(count, 3, 3)
-
-
-def _single_matrix_function(conjugate):
-    """
-    Build the one-quaternion fast path of ``R(q)`` (``C(q)`` if ``conjugate``).
-
-    The function takes one float64 quaternion with a norm in ``SAFE_NORM`` and returns its
-    matrix, or None for anything else (the general path then coerces or raises). Its names are
-    bound here (closure cells are read faster than globals).
-    """
-    # C(q) = R(conj(q)) = R(x, y, z, -w): R is even in q, and (-x, -y, -z, w) = -(x, y, z, -w).
-    sign = -1.0 if conjugate else 1.0
-    hypot, ndarray, float64, low, high = math.hypot, np.ndarray, FLOAT64, *SAFE_NORM
-    pack, entries = struct.Struct('9d').pack, _rotation_matrix_entries
-
-    def quaternion_matrix_single(q):
-        if type(q) is ndarray and q.shape == (4,) and q.dtype is float64:
-            x, y, z, w = q.tolist()
-            norm = hypot(x, y, z, w)
-            if low < norm < high:
-                # An array over the nine packed entries: numpy's cheapest 3x3 of nine floats
-                # (0.39 us; np.array + reshape 0.50 us).
-                return ndarray(_M, float64, bytearray(pack(*entries(
-                    x, y, z, sign * w, 2.0 / (norm * norm)))))
-        return None
-
-    return quaternion_matrix_single
-
-
-_SINGLE_R, _SINGLE_C = _single_matrix_function(False), _single_matrix_function(True)
-
-
-def _quaternion_matrix(q, conjugate):
-    """``R(q)`` (or ``C(q)`` if ``conjugate``) of one quaternion or a batch."""
-    form = _C_FORM if conjugate else _R_FORM
-    if type(q) is np.ndarray and q.dtype is FLOAT64 and q.ndim == 2 and q.shape[1] == 4:
-        matrices = _quadratic_matrices(q, form, True)
-        if matrices is not None:
-            return matrices
+def _quaternion_matrix(kernel, q):
+    """``kernel``'s matrix (``R`` or ``C``) of one quaternion or a batch."""
     values, count = checked_quaternions(q)
     if count is None:
-        kernel = dcm_kernel if conjugate else rotation_matrix_kernel
-        return np.array(kernel(MATH, *values)).reshape(_M)
-    return _quadratic_matrices(values, form, False)
+        return _dispatch.matrix_of(kernel(MATH, *values))
+    return _dispatch.evaluate(kernel, (values,), (9,), count)[0].reshape(count, 3, 3)
 
 
 def quaternion_to_rotation_matrix(q):
@@ -310,8 +268,7 @@ def quaternion_to_rotation_matrix(q):
         Zero or non-finite ``q``.
 
     """
-    matrix = _SINGLE_R(q)
-    return _quaternion_matrix(q, conjugate=False) if matrix is None else matrix
+    return _quaternion_matrix(rotation_matrix_kernel, q)
 
 
 def quaternion_to_dcm(q):
@@ -333,8 +290,7 @@ def quaternion_to_dcm(q):
         Zero or non-finite ``q``.
 
     """
-    matrix = _SINGLE_C(q)
-    return _quaternion_matrix(q, conjugate=True) if matrix is None else matrix
+    return _quaternion_matrix(dcm_kernel, q)
 
 
 def rotation_matrix_to_quaternion(R):
@@ -390,6 +346,6 @@ def dcm_to_quaternion(C):
     return _dispatch.evaluate(_dcm_quaternion_kernel, (values,), (4,), count)[0]
 
 
-__all__ = ['NotARotationError', 'ORTHONORMALITY_TOLERANCE', 'quaternion_to_rotation_matrix',
-           'quaternion_to_dcm', 'dcm_to_quaternion', 'rotation_matrix_to_quaternion',
-           'validate_dcm']
+__all__ = ['NEAREST_ROTATION_THRESHOLD', 'NotARotationError', 'ORTHONORMALITY_TOLERANCE',
+           'orthonormality_error', 'quaternion_to_rotation_matrix', 'quaternion_to_dcm',
+           'dcm_to_quaternion', 'rotation_matrix_to_quaternion', 'validate_dcm']

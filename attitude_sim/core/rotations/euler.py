@@ -30,9 +30,19 @@ so ``t1 = arg(P Q)``, ``t3 = s3 arg(P conj(Q))``, and ``t2`` follows from ``|P|`
 near gimbal lock the well-determined combination of ``t1`` and ``t3`` comes from the large one of
 ``P, Q``, so the angles reproduce the rotation to round-off right up to the singularity.
 
+The kernels write the complex numbers as their real and imaginary parts, so that one
+rotation runs on plain floats without complex objects.
+
 Gimbal lock: when ``t2`` is within :data:`GIMBAL_LOCK_TOLERANCE` of its singular value (+-pi/2
 Tait-Bryan, 0 or pi proper) only ``t1 +- t3`` is defined; then ``t3 = 0``, ``t1`` carries the
-whole rotation, and ``return_singular=True`` reports the flag. Never NaN.
+whole rotation, and ``return_singular=True`` reports the flag. Never NaN. Matrices are read as
+their nearest rotation first (see :mod:`.dcm`), so noise that a DCM is accepted with does not
+hide a lock.
+
+Angles of any finite size are accepted and exact: from angles to ``q`` the kernel takes the cos
+and sin of each half angle (``math`` and numpy reduce those arguments exactly) and forms
+``e^(iu)``, ``e^(iv)`` as their products, so no sum of two angles is ever rounded (``t1 + t3``
+of two angles near 1e300 would keep none of the rotation, or overflow).
 
 """
 
@@ -40,7 +50,7 @@ import math
 from typing import NamedTuple
 
 from attitude_sim.core.rotations import _dispatch
-from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations._dispatch import MATH
 from attitude_sim.core.rotations.dcm import checked_matrices, dcm_kernel, shepperd_kernel
 from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
@@ -94,152 +104,64 @@ def sequence_row(sequence):
 
 def euler_quaternion_kernel(xp, seq, t1, t2, t3):
     """Return ``q_a(t1) (x) q_b(t2) (x) q_c(t3)`` from the two complex numbers of the docstring."""
-    u, v = 0.5 * (t1 + seq.sign3 * t3), 0.5 * (t1 - seq.sign3 * t3)
+    # e^(iu) = e^(i t1/2) e^(i s3 t3/2) and e^(iv) = e^(i t1/2) e^(-i s3 t3/2): products of each
+    # half angle's cos and sin rather than the cos and sin of (t1 +- s3 t3) / 2, so that no sum
+    # of angles rounds away (or overflows) for angles near 1e300; math and numpy reduce the
+    # argument of each cos and sin exactly.
+    c1, s1 = xp.cos_sin(0.5 * t1)
     c2, s2 = xp.cos_sin(0.5 * t2)
-    if seq.proper:
-        z1, z2 = xp.rect(c2, u), xp.rect(s2, v)
-    else:
-        zp, zq = xp.rect(c2 - s2, u), xp.rect(c2 + s2, v)
-        z1, z2 = 0.5 * (zq + zp), 0.5 * (zq - zp)
-    components = [z1.imag, z1.imag, z1.imag]
-    components[seq.first] = z1.imag
-    components[seq.second] = z2.real
-    components[seq.other] = seq.parity * z2.imag
-    return components[0], components[1], components[2], z1.real
+    c3, s3 = xp.cos_sin(0.5 * t3)
+    s3 = seq.sign3 * s3
+    cc, ss, sc, cs = c1 * c3, s1 * s3, s1 * c3, c1 * s3
+    cos_u, sin_u = cc - ss, sc + cs
+    cos_v, sin_v = cc + ss, sc - cs
+    if seq.proper:  # z1 = P = cos(t2/2) e^(iu), z2 = Q = sin(t2/2) e^(iv)
+        z1_real, z1_imag, z2_real, z2_imag = c2 * cos_u, c2 * sin_u, s2 * cos_v, s2 * sin_v
+    else:  # z1 = (Q + P) / 2, z2 = (Q - P) / 2 with |P| = cos - sin, |Q| = cos + sin (t2/2)
+        size_p, size_q = c2 - s2, c2 + s2
+        z1_real = 0.5 * (size_q * cos_v + size_p * cos_u)
+        z1_imag = 0.5 * (size_q * sin_v + size_p * sin_u)
+        z2_real = 0.5 * (size_q * cos_v - size_p * cos_u)
+        z2_imag = 0.5 * (size_q * sin_v - size_p * sin_u)
+    components = [0.0, 0.0, 0.0]
+    components[seq.first] = z1_imag
+    components[seq.second] = z2_real
+    components[seq.other] = seq.parity * z2_imag
+    return components[0], components[1], components[2], z1_real
 
 
 def quaternion_euler_kernel(xp, seq, x, y, z, w):
     """Return the angles ``(t1, t2, t3)`` and the gimbal-lock flag of any non-zero ``q``."""
     v = (x, y, z)
-    z1 = w + 1j * v[seq.first]
-    z2 = v[seq.second] + 1j * (seq.parity * v[seq.other])
-    zp, zq = (z1, z2) if seq.proper else (z1 - z2, z1 + z2)
-    size_p, size_q = xp.modulus(zp), xp.modulus(zq)
+    # z1 = w + i q_i, z2 = q_j + i p q_k; P = a + ib, Q = c + id.
+    z2_real, z2_imag = v[seq.second], seq.parity * v[seq.other]
+    if seq.proper:
+        a, b, c, d = w, v[seq.first], z2_real, z2_imag
+    else:
+        a, b = w - z2_real, v[seq.first] - z2_imag
+        c, d = w + z2_real, v[seq.first] + z2_imag
+    size_p, size_q = xp.hypot(a, b), xp.hypot(c, d)
     if seq.proper:
         middle = 2.0 * xp.atan2(size_q, size_p)
     else:
         # sin t2 = 2 Re(z1 conj z2), cos t2 = |P| |Q| (for unit q): accurate at t2 = 0 too.
-        middle = xp.atan2(2.0 * (z1 * z2.conjugate()).real, size_p * size_q)
+        middle = xp.atan2(2.0 * (w * z2_real + v[seq.first] * z2_imag), size_p * size_q)
     # t2 is within GIMBAL_LOCK_TOLERANCE of singular iff atan2(smaller, larger) of |P|, |Q| is
     # within half of it. The argument of the vanishing one is undefined: t3 = 0, and t1 takes
     # the whole rotation, twice the argument of the other one (so replace the vanishing one).
     p_small, q_small = size_p < _LOCK_RATIO * size_q, size_q < _LOCK_RATIO * size_p
     singular = p_small | q_small
-    zq = xp.where(q_small, zp, zq)
-    zp = xp.where(p_small, zq, zp)
+    c, d = xp.where(q_small, a, c), xp.where(q_small, b, d)
+    a, b = xp.where(p_small, c, a), xp.where(p_small, d, b)
     # t1 = u + v = arg(P Q), s3 t3 = u - v = arg(P conj Q): in (-pi, pi] without wrapping,
     # except atan2's -pi (from -0.0 or a tiny negative imaginary part), which is +pi here.
     # (Booleans act as 0/1; adding 0.0 turns the -0.0 of a zero t3 into 0.0.)
-    first = xp.phase(zp * zq)
-    third = seq.sign3 * xp.phase(zp * zq.conjugate()) * (1.0 - singular)
+    ac, bd, ad, bc = a * c, b * d, a * d, b * c
+    first = xp.atan2(ad + bc, ac - bd)
+    third = seq.sign3 * xp.atan2(bc - ad, ac + bd) * (1.0 - singular)
     first = first + _TAU * (first <= -math.pi)
     third = third + _TAU * (third <= -math.pi)
     return first, middle + 0.0, third, singular
-
-
-def _single_quaternion_to_euler_function(seq):
-    """
-    Build the one-quaternion fast path of :func:`quaternion_euler_kernel` for ``seq``.
-
-    The per-sample path (nodes convert every published attitude): the kernel's formulas in
-    real arithmetic (``zp = a + ib``, ``zq = c + id`` written out; the same results to
-    round-off, the moduli from ``math.hypot``) with the sequence's axes bound, without the
-    general path's layers, complex objects or the backend's ``where`` calls. The
-    function ``(q, return_singular)`` returns what :func:`quaternion_to_euler` returns, or None
-    for anything but one finite, safely-scaled quaternion (a float64 array or a tuple/list of
-    Python floats): the general path then coerces the input or raises.
-    """
-    first, second, _, other, parity, proper, sign3 = seq
-    # Names the function uses, bound here: a closure cell is read faster than a global (or a
-    # module attribute), which is a tenth of this function's 1 us.
-    hypot, atan2, array, ndarray, float64 = math.hypot, math.atan2, np.array, np.ndarray, FLOAT64
-    low, high, ratio, tau, minus_pi = SAFE_NORM[0], SAFE_NORM[1], _LOCK_RATIO, _TAU, -math.pi
-    four_floats = (float,) * 4
-
-    def quaternion_to_euler_single(q, return_singular):
-        if type(q) is ndarray and q.shape == (4,) and q.dtype is float64:
-            values = q.tolist()
-        elif (type(q) in (tuple, list) and len(q) == 4
-              and (type(q[0]), type(q[1]), type(q[2]), type(q[3])) == four_floats):
-            values = q  # a state tuple or message fields: no array needed
-        else:
-            return None
-        w, z1_imag, z2_real, z2_imag = (values[3], values[first], values[second],
-                                        parity * values[other])
-        if proper:
-            a, b, c, d = w, z1_imag, z2_real, z2_imag
-        else:
-            a, b, c, d = w - z2_real, z1_imag - z2_imag, w + z2_real, z1_imag + z2_imag
-        size_p, size_q = hypot(a, b), hypot(c, d)
-        # |q| <= |P| + |Q| <= 2 |q|: the range check of checked_quaternions, up to a factor 2
-        # (and NaN or inf fail it).
-        if not low < size_p + size_q < high:
-            return None
-        if proper:
-            middle = 2.0 * atan2(size_q, size_p)
-        else:
-            middle = atan2(2.0 * (w * z2_real + z1_imag * z2_imag), size_p * size_q)
-        if size_p < ratio * size_q:
-            t1, t3, singular = atan2(c * d + d * c, c * c - d * d), 0.0, True
-        elif size_q < ratio * size_p:
-            t1, t3, singular = atan2(a * b + b * a, a * a - b * b), 0.0, True
-        else:
-            t1 = atan2(a * d + b * c, a * c - b * d)
-            t3, singular = sign3 * atan2(b * c - a * d, a * c + b * d), False
-        # atan2's -pi (from -0.0 or a tiny negative imaginary part) is +pi here; + 0.0 turns
-        # a -0.0 angle into 0.0, as in the kernel.
-        angles = array((t1 + tau if t1 <= minus_pi else t1 + 0.0, middle + 0.0,
-                        t3 + tau if t3 <= minus_pi else t3 + 0.0))
-        return (angles, singular) if return_singular else angles
-
-    return quaternion_to_euler_single
-
-
-_SINGLE_TO_EULER = {name: _single_quaternion_to_euler_function(row)
-                    for name, row in _TABLE.items()}
-
-
-def _single_euler_to_quaternion_function(seq):
-    """
-    Build the one-triple fast path of :func:`euler_quaternion_kernel` for ``seq``.
-
-    The kernel's operations in real arithmetic (``cmath.rect(r, a)`` is ``(r cos a, r sin a)``)
-    with the sequence bound, like :func:`_single_quaternion_to_euler_function`. The function
-    returns the quaternion of one finite float64 angle triple, or None for anything else.
-    """
-    first, second, _, other, parity, proper, sign3 = seq
-    # Where x, y, z are among (z1.imag, z2.real, parity z2.imag): for '321' (first axis z,
-    # second y, other x) x = parity z2.imag, y = z2.real, z = z1.imag, so slot = [2, 1, 0].
-    slot = [0, 0, 0]
-    slot[first], slot[second], slot[other] = 0, 1, 2
-    slot_x, slot_y, slot_z = slot
-    cos, sin, isfinite, array, ndarray, float64 = (math.cos, math.sin, math.isfinite, np.array,
-                                                   np.ndarray, FLOAT64)
-
-    def euler_to_quaternion_single(angles):
-        if type(angles) is not ndarray or angles.shape != (3,) or angles.dtype is not float64:
-            return None
-        t1, t2, t3 = angles.tolist()
-        if not isfinite(t1 + t2 + t3):
-            return None
-        u, v = 0.5 * (t1 + sign3 * t3), 0.5 * (t1 - sign3 * t3)
-        half = 0.5 * t2
-        c2, s2 = cos(half), sin(half)
-        if proper:
-            z1_real, z1_imag, z2_real, z2_imag = c2 * cos(u), c2 * sin(u), s2 * cos(v), s2 * sin(v)
-        else:
-            p, q = c2 - s2, c2 + s2
-            zp_real, zp_imag, zq_real, zq_imag = p * cos(u), p * sin(u), q * cos(v), q * sin(v)
-            z1_real, z1_imag = 0.5 * (zq_real + zp_real), 0.5 * (zq_imag + zp_imag)
-            z2_real, z2_imag = 0.5 * (zq_real - zp_real), 0.5 * (zq_imag - zp_imag)
-        parts = (z1_imag, z2_real, parity * z2_imag)
-        return array((parts[slot_x], parts[slot_y], parts[slot_z], z1_real))
-
-    return euler_to_quaternion_single
-
-
-_SINGLE_TO_QUATERNION = {name: _single_euler_to_quaternion_function(row)
-                         for name, row in _TABLE.items()}
 
 
 def _dcm_euler_kernel(xp, seq, *c):
@@ -258,7 +180,8 @@ def euler_to_quaternion(angles, sequence='321'):
     Parameters
     ----------
     angles : array_like, shape (3,) or (N, 3)
-        rad, in digit order ``(t1, t2, t3)`` (for ``'321'``: yaw, pitch, roll); any real values.
+        rad, in digit order ``(t1, t2, t3)`` (for ``'321'``: yaw, pitch, roll); any finite
+        values (see the module docstring).
     sequence : str
         One of :data:`EULER_SEQUENCES`.
 
@@ -274,13 +197,6 @@ def euler_to_quaternion(angles, sequence='321'):
         Unknown sequence, non-finite angles or a wrong shape.
 
     """
-    try:
-        single = _SINGLE_TO_QUATERNION[sequence]
-    except (KeyError, TypeError):  # not a sequence's name: sequence_row says why
-        single = None
-    fast = single(angles) if single else None
-    if fast is not None:
-        return fast
     seq = sequence_row(sequence)
     values, count = _dispatch.finite_rows(angles, (3,), 'angles')
     if count is None:
@@ -346,13 +262,6 @@ def quaternion_to_euler(q, sequence='321', return_singular=False):
         Unknown sequence, zero or non-finite ``q``.
 
     """
-    try:
-        single = _SINGLE_TO_EULER[sequence]
-    except (KeyError, TypeError):  # not a sequence's name: sequence_row says why
-        single = None
-    fast = single(q, return_singular) if single else None
-    if fast is not None:
-        return fast
     seq = sequence_row(sequence)
     values, count = checked_quaternions(q)
     return _to_euler(quaternion_euler_kernel, seq, values, count, return_singular)

@@ -71,9 +71,22 @@ def _euler_rates_kernel(xp, seq, t1, t2, t3, w1, w2, w3):
     return tuple(_dot(row, omega) * inverse + 0.0 for row in rows) + (singular,)
 
 
-def _inputs(angles, rates, rates_name):
-    return (_dispatch.finite_rows(angles, _V, 'angles'),
-            _dispatch.finite_rows(rates, _V, rates_name))
+def _linear(kernel, sequence, angles, rates, names, shapes):
+    """
+    Run ``kernel`` on angles and rates; return its outputs, the first scaled back.
+
+    The rates go in split into a power of two and the rest (see :mod:`._dispatch`), so that
+    no finite rate overflows inside the kernel; the first output is scaled back, and one beyond
+    the float range is refused with :class:`OutOfRangeError`.
+    """
+    seq = sequence_row(sequence)
+    angle_values = _dispatch.finite_rows(angles, _V, names[0])
+    rate_values, rate_count = _dispatch.finite_rows(rates, _V, names[1])
+    rate_values, exponents = _dispatch.split_exponent(rate_values, rate_count)
+    outputs = _dispatch.run(_dispatch.bind(kernel, seq),
+                            (angle_values, (rate_values, rate_count)), shapes, names)
+    outputs[0] = _dispatch.restore(outputs[0], exponents, f'the rates computed from {names[1]}')
+    return outputs
 
 
 def euler_rates_to_body_rates(angles, angle_rates, sequence='321'):
@@ -95,11 +108,16 @@ def euler_rates_to_body_rates(angles, angle_rates, sequence='321'):
     numpy.ndarray, shape (3,) or (N, 3)
         Angular velocity of the body relative to the inertial frame, body axes, rad/s.
 
+    Raises
+    ------
+    ValueError
+        Non-finite input, a wrong shape, an unknown sequence or batch sizes that differ.
+    OutOfRangeError
+        A body rate would exceed the float range (angle rates near 1e308 rad/s).
+
     """
-    seq = sequence_row(sequence)
-    return _dispatch.run(_dispatch.bind(_body_rates_kernel, seq),
-                         _inputs(angles, angle_rates, 'angle_rates'), (_V,),
-                         ('angles', 'angle_rates'))[0]
+    return _linear(_body_rates_kernel, sequence, angles, angle_rates, ('angles', 'angle_rates'),
+                   (_V,))[0]
 
 
 def body_rates_to_euler_rates(angles, omega, sequence='321', return_singular=False):
@@ -129,12 +147,16 @@ def body_rates_to_euler_rates(angles, omega, sequence='321', return_singular=Fal
     ------
     EulerRateSingularityError
         Without ``return_singular``, if the input (any row of a batch) is singular.
+    OutOfRangeError
+        With or without ``return_singular``: a rate would exceed the float range (the rates
+        grow as ``|omega| / |det B|``, so this takes ``|omega|`` above ~1e302 rad/s near the
+        singularity, ~1e308 rad/s elsewhere). Both are ValueErrors.
+    ValueError
+        Non-finite input, a wrong shape, an unknown sequence or batch sizes that differ.
 
     """
-    seq = sequence_row(sequence)
-    rates, singular = _dispatch.run(_dispatch.bind(_euler_rates_kernel, seq),
-                                    _inputs(angles, omega, 'omega'), (_V, ()),
-                                    ('angles', 'omega'))
+    rates, singular = _linear(_euler_rates_kernel, sequence, angles, omega, ('angles', 'omega'),
+                              (_V, ()))
     singular = bool(singular) if rates.ndim == 1 else singular != 0.0
     if return_singular:
         return rates, singular

@@ -15,10 +15,8 @@ non-finite input with a ValueError.
 
 """
 
-import math
-
 from attitude_sim.core.rotations import _dispatch
-from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations._dispatch import MATH
 import numpy as np
 
 _Q = (4,)
@@ -27,11 +25,6 @@ _V = (3,)
 
 def checked_quaternions(q, name='q'):
     """Coerce ``q`` to one quaternion or a batch, refusing zero norm and non-finite entries."""
-    # Inlined common case (a float64 array of 4): this runs on every single-rotation call.
-    if type(q) is np.ndarray and q.shape == _Q and q.dtype is FLOAT64:
-        values = q.tolist()
-        if SAFE_NORM[0] < math.hypot(*values) < SAFE_NORM[1]:
-            return values, None
     return _dispatch.nonzero_rows(q, _Q, name, 'rotation quaternion')
 
 
@@ -98,12 +91,21 @@ def quaternion_multiply(p, q):
         ``p (x) q``: the rotation ``p`` followed by ``q`` about the body axes ``p`` produced
         (``R(p (x) q) = R(p) R(q)``).
 
+    Raises
+    ------
+    ValueError
+        Non-finite entries, a wrong shape or batch sizes that differ;
+        :class:`OutOfRangeError` if the product lies beyond the float range (``|p| |q|`` above
+        about 1.8e308).
+
     """
-    p_in = _dispatch.rows(p, _Q, 'p')
-    q_in = _dispatch.rows(q, _Q, 'q')
-    if p_in[1] is None and q_in[1] is None:
-        return np.array(multiply_kernel(MATH, *p_in[0], *q_in[0]))
-    return _dispatch.run(multiply_kernel, (p_in, q_in), (_Q,), ('p', 'q'))[0]
+    (p_values, p_count), (q_values, q_count) = (_dispatch.finite_rows(p, _Q, 'p'),
+                                                _dispatch.finite_rows(q, _Q, 'q'))
+    p_values, p_exponent = _dispatch.split_exponent(p_values, p_count)
+    q_values, q_exponent = _dispatch.split_exponent(q_values, q_count)
+    product = _dispatch.run(multiply_kernel, ((p_values, p_count), (q_values, q_count)), (_Q,),
+                            ('p', 'q'))[0]
+    return _dispatch.restore(product, p_exponent + q_exponent, 'p (x) q')
 
 
 def quaternion_conjugate(q):
@@ -171,14 +173,15 @@ def quaternion_rotate_vector(q, v):
     Raises
     ------
     ValueError
-        Zero or non-finite ``q``.
+        Zero or non-finite ``q``, non-finite ``v``; :class:`OutOfRangeError` if a rotated
+        vector's entry would exceed the float range (only for ``|v|`` near 1.8e308).
 
     """
     q_in = checked_quaternions(q)
-    v_in = _dispatch.rows(v, _V, 'v')
-    if q_in[1] is None and v_in[1] is None:
-        return np.array(_rotate_kernel(MATH, *q_in[0], *v_in[0]))
-    return _dispatch.run(_rotate_kernel, (q_in, v_in), (_V,), ('q', 'v'))[0]
+    v_values, v_count = _dispatch.finite_rows(v, _V, 'v')
+    v_values, v_exponent = _dispatch.split_exponent(v_values, v_count)
+    rotated = _dispatch.run(_rotate_kernel, (q_in, (v_values, v_count)), (_V,), ('q', 'v'))[0]
+    return _dispatch.restore(rotated, v_exponent, 'R(q) v')
 
 
 def quaternion_canonical(q):

@@ -3,16 +3,19 @@
 """
 Rotation vector ``a phi`` (axis times angle, rad): the exponential map of the quaternion.
 
-``q = (a sin(phi/2), cos(phi/2))`` with ``phi = |v|``, ``a = v / |v|``. Unlike axis-angle, the
-rotation vector is continuous through the identity (``v -> 2 epsilon`` as ``phi -> 0``), so it
-needs no regimes: only ``q -> -q`` is resolved (``w >= 0``, hence ``|v| <= pi``).
+``q = (a sin(phi/2), cos(phi/2))`` with ``phi = |v|``, ``a = v / |v|``. From a quaternion, ``a``
+and ``phi`` are those of :func:`quaternion_to_axis_angle`: ``phi`` in [0, pi] (``q`` or ``-q``,
+whichever has ``w >= 0``) and, within ``PHI_PI_TOLERANCE`` of a half turn, ``phi = pi`` with
+the canonical axis sign (first non-zero component positive), so that a half turn has one
+rotation vector whichever sign its quaternion (or the round-off in ``w``) had. Unlike
+axis-angle, the rotation vector is continuous through the identity (``v -> 2 epsilon`` as
+``phi -> 0``), so it has no zero regime.
 
 """
 
-import math
-
 from attitude_sim.core.rotations import _dispatch
-from attitude_sim.core.rotations._dispatch import FLOAT64, MATH, SAFE_NORM
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.axis_angle import axis_angle_parts_kernel
 from attitude_sim.core.rotations.quaternion import checked_quaternions
 import numpy as np
 
@@ -21,30 +24,8 @@ _LONGEST = 1e150
 
 
 def _rotation_vector_kernel(xp, x, y, z, w):
-    sign = xp.where(w < 0.0, -1.0, 1.0)  # w >= 0, so phi <= pi
-    norm = xp.norm(x, y, z)
-    # a phi = epsilon phi / |epsilon|, phi = 2 atan2(|epsilon|, w); the identity maps to 0.
-    defined = norm > 0.0
-    scale = sign * xp.where(defined, 2.0 * xp.atan2(norm, w * sign), 0.0) / xp.where(
-        defined, norm, 1.0)
-    return x * scale + 0.0, y * scale + 0.0, z * scale + 0.0  # (+ 0.0: no -0.0)
-
-
-def _single_rotation_vector(q):
-    """
-    Run :func:`_rotation_vector_kernel` on one float64 quaternion with native branches.
-
-    The fast path for one rotation (no coercion layers, no backend ``where`` calls); returns
-    None unless ``q`` is a float64 array of shape (4,) with a norm in ``SAFE_NORM``.
-    """
-    if type(q) is np.ndarray and q.shape == (4,) and q.dtype is FLOAT64:
-        x, y, z, w = q.tolist()
-        if SAFE_NORM[0] < math.hypot(x, y, z, w) < SAFE_NORM[1]:
-            sign = -1.0 if w < 0.0 else 1.0
-            norm = math.hypot(x, y, z)
-            scale = sign * (2.0 * math.atan2(norm, w * sign)) / norm if norm > 0.0 else 0.0
-            return np.array((x * scale + 0.0, y * scale + 0.0, z * scale + 0.0))
-    return None
+    ax, ay, az, angle, _ = axis_angle_parts_kernel(xp, x, y, z, w)
+    return ax * angle + 0.0, ay * angle + 0.0, az * angle + 0.0  # (+ 0.0: no -0.0)
 
 
 def _rotation_vector_quaternion_kernel(xp, vx, vy, vz):
@@ -67,7 +48,8 @@ def quaternion_to_rotation_vector(q):
     Returns
     -------
     numpy.ndarray, shape (3,) or (N, 3)
-        rad; continuous through the identity (no regime switch: ``a phi -> 2 epsilon``).
+        rad; continuous through the identity (no regime switch: ``a phi -> 2 epsilon``); at
+        ``phi = pi`` (within ``PHI_PI_TOLERANCE``) the canonical axis sign, length pi.
 
     Raises
     ------
@@ -75,9 +57,6 @@ def quaternion_to_rotation_vector(q):
         Zero or non-finite ``q``.
 
     """
-    vector = _single_rotation_vector(q)
-    if vector is not None:
-        return vector
     values, count = checked_quaternions(q)
     if count is None:
         return np.array(_rotation_vector_kernel(MATH, *values))
