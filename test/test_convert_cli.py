@@ -7,6 +7,8 @@ scipy's ``Rotation`` is the oracle: ``as_matrix()`` is ``R`` (our ``C`` is its t
 quaternions scalar-last, our intrinsic ``'321'`` its uppercase ``'ZYX'``.
 """
 
+import contextlib
+import io
 import json
 import math
 import os
@@ -15,6 +17,7 @@ import subprocess
 import sys
 
 from attitude_sim.core.rotations import EULER_SEQUENCES
+from attitude_sim.tools import convert_cli
 import numpy as np
 import pytest
 from ros_harness import EXECUTABLES, INSTALLED_SITE_PACKAGES
@@ -200,3 +203,74 @@ def test_the_installed_console_script_runs_without_a_ros_graph():
     assert np.allclose(result['quaternion'], [0, 0, math.sqrt(0.5), math.sqrt(0.5)],
                        atol=1e-15)
     assert run('quaternion', 0, 0, 0, 0, executable=executable).returncode == 2
+
+
+def run_main(*args):
+    """Run the CLI's main() in this process; return (exit status, stdout, stderr)."""
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        status = convert_cli.main([str(a) for a in args])
+    return status, stdout.getvalue(), stderr.getvalue()
+
+
+def test_numbers_at_the_edges_of_the_float_range_convert():
+    # Norms beyond 1.8e308 (scaled before squaring), angles near 1e308 (no sum of two angles is
+    # formed): the same rotation as at an ordinary scale, by scipy.
+    result = convert('quaternion', 1e308, 1e308, 1e308, 1e308)
+    assert result['quaternion'] == pytest.approx([0.5] * 4, abs=1e-16)
+    assert any('normalised' in w for w in result['warnings'])
+    assert_all_match({**result, 'warnings': []}, Rotation.from_quat([0.5] * 4))
+    result = convert('euler', 321, 1e308, 0, 1e308)
+    assert_all_match(result, Rotation.from_euler('ZYX', [1e308, 0.0, 1e308]))
+    result = convert('axis-angle', 1.5e308, 1.5e308, 0, 1)
+    assert_all_match({**result, 'warnings': []},
+                     Rotation.from_rotvec(np.array([1.0, 1.0, 0.0]) / math.sqrt(2.0)))
+    done = run('dcm', 1e200, 0, 0, 0, 1e200, 0, 0, 0, 1e200)
+    assert done.returncode == 2 and done.stdout == ''
+    assert done.stderr.splitlines() == [
+        'attitude_convert: error: dcm is not orthonormal: max|C C^T - I| = inf > 0.001']
+
+
+@pytest.mark.parametrize('sequence', sorted(EULER_SEQUENCES))
+def test_a_noisy_dcm_at_gimbal_lock_is_flagged_at_and_beyond_the_exact_tolerance(sequence):
+    # C at the lock of `sequence`, its +-1 entry shrunk by `noise`: max|C C^T - I| = 2 noise.
+    # At 4e-10 (within the 1e-9 accepted as exact) and at 1e-6 (projected with a warning) the
+    # rotation it stands for is at the lock: flagged, third angle 0, and the angles give the
+    # exact matrix back.
+    tait_bryan = sequence[0] != sequence[2]
+    middle = 90.0 if tait_bryan else 180.0
+    exact = Rotation.from_euler(scipy_sequence(sequence), [25.0, middle, -40.0],
+                                degrees=True).as_matrix().T
+    first, third = int(sequence[0]) - 1, int(sequence[2]) - 1
+    row, column = (third, first) if tait_bryan else (first, first)
+    for noise, projected in ((4e-10, False), (1e-6, True)):
+        noisy = exact.copy()
+        noisy[row, column] -= math.copysign(noise, noisy[row, column])
+        status, stdout, stderr = run_main('dcm', *noisy.ravel(), '--sequence', sequence,
+                                          '--json')
+        assert (status, stderr) == (0, '')
+        result = json.loads(stdout)
+        euler = result['euler']
+        assert euler['singular'] and euler['angles'][2] == 0.0, (noise, euler)
+        rebuilt = Rotation.from_euler(scipy_sequence(sequence), euler['angles']).as_matrix().T
+        assert np.allclose(rebuilt, exact, rtol=0, atol=1e-12)
+        assert any('gimbal lock' in w for w in result['warnings'])
+        assert any('projected' in w for w in result['warnings']) == projected
+
+
+def test_the_user_report_in_text_output():
+    # 3-2-1 at pitch 90 deg, C13 = -1 + 4e-10: flagged, yaw carries the rotation, roll 0.
+    status, stdout, _ = run_main('dcm', 0, 0, -(1 - 4e-10), 0, 1, 0, 1, 0, 0)
+    assert status == 0
+    assert 'Euler 3-2-1 (yaw psi, pitch theta, roll phi), rad:  0  1.57079632679  0  ' \
+        '(gimbal lock)' in stdout
+
+
+@pytest.mark.parametrize('argument', ['3\n21', 'a\rb', '1\u2028x', '--x\ny'])
+def test_an_argument_with_line_breaks_still_gives_one_line(argument):
+    for args in (('euler', argument, 1, 2, 3), ('quaternion', 0, 0, 0, argument),
+                 ('quaternion', 0, 0, 0, 1, argument), ('euler', 321, 1, 2, 3, '--sequence',
+                                                        argument)):
+        status, stdout, stderr = run_main(*args)
+        assert status == 2 and stdout == ''
+        assert len(stderr.splitlines()) == 1, stderr

@@ -347,3 +347,32 @@ def test_exact_matrices_are_used_as_they_are():
     np.testing.assert_allclose(rot.orthonormality_error(noisy), _deviation(noisy), rtol=1e-6)
     assert rot.orthonormality_error(EYE * 1e200) == math.inf
     assert rot.orthonormality_error(np.full((3, 3), math.nan)) == math.inf
+
+
+def test_projecting_a_nearly_singular_matrix_gives_a_rotation():
+    # det C = 7.2e16 > 0, but relative to its size (singular values 7.2e16, 1, ~1e-17) C is
+    # singular and round-off picked det(U V^T) = -1: the nearest rotation flips the direction
+    # of the smallest singular value (found by the fuzz test).
+    C = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 7.196964392901066e16], [1.0, 0.0, 0.0]])
+    projected = rot.validate_dcm(C, tolerance=1e300, project=True)
+    np.testing.assert_allclose(projected @ projected.T, EYE, rtol=0, atol=1e-15)
+    assert np.linalg.det(projected) == pytest.approx(1.0, abs=1e-15)
+    u, _, vt = np.linalg.svd(C)
+    expected = u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt  # Kabsch's nearest rotation
+    np.testing.assert_allclose(projected, expected, rtol=0, atol=1e-15)
+    assert np.all(np.isfinite(rot.dcm_to_euler(projected)))
+
+
+def test_rotations_below_the_smallest_normal_float_have_finite_axes():
+    # |epsilon| subnormal (found by the fuzz test): 1 / |epsilon| overflows, the axis did not.
+    for q in ([0.0, 0.0, 1.0, 8.98846567431158e307], [0.0, 0.0, 2.2250738585e-313, 1.0],
+              [TINY, 0.0, 0.0, 1.0]):
+        axis, angle, regime = rot.quaternion_to_axis_angle(q)
+        assert (axis.tolist(), angle, regime) == ([1.0, 0.0, 0.0], 0.0, 'zero'), q
+        vector = rot.quaternion_to_rotation_vector(q)
+        assert np.all(np.isfinite(vector)) and np.max(np.abs(vector)) < 1e-300
+    axis, angle = rot.composite_axis_angle([0.0, 0.0, 1.0], 0.0, [0.0, 0.0, 1.0], 2.2e-313)
+    assert (axis.tolist(), angle) == ([1.0, 0.0, 0.0], 0.0)
+    # The rotation vector keeps its direction down there: 2 epsilon / w.
+    np.testing.assert_allclose(rot.quaternion_to_rotation_vector([0.0, 3e-310, 4e-310, 1.0]),
+                               [0.0, 6e-310, 8e-310], rtol=1e-6, atol=0)

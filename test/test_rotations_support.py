@@ -18,7 +18,7 @@ TAIT_BRYAN = ('123', '231', '312', '132', '213', '321')
 PROPER = ('121', '131', '212', '232', '313', '323')
 SEQUENCES = TAIT_BRYAN + PROPER
 
-#: Round-trip sizes and limits of issue 3.
+#: Round-trip sizes and the accuracy limits they are held to.
 ROUND_TRIP_COUNT = 100_000
 ANGLE_LIMIT = 1e-12
 QUATERNION_LIMIT = 1e-13

@@ -55,9 +55,9 @@ tuple/list of Python floats; other sequences and dtypes are converted first.
 Finite input (:mod:`._dispatch`): quaternions and axes of any finite non-zero norm, angles of
 any size, and vectors to rotate and rates up to the largest float are converted without
 overflow; a result that does not fit in a float is refused, never returned as inf or NaN
-(rotation vectors, whose length is an angle, are refused from 1e150 rad on). Matrices are read as their nearest
-rotation (above :data:`NEAREST_ROTATION_THRESHOLD`), so their singularity flags are those of
-the rotation they approximate (see :mod:`.dcm`).
+(rotation vectors, whose length is an angle, are refused from 1e150 rad on). Matrices are read
+as their nearest rotation (above :data:`NEAREST_ROTATION_THRESHOLD`), so their singularity flags
+are those of the rotation they approximate (see :mod:`.dcm`).
 
 Exceptions (all ValueError): ValueError for a wrong shape, a non-finite entry, a zero
 quaternion or axis, an unknown sequence or batch sizes that differ; :class:`NotARotationError`

@@ -58,6 +58,7 @@ CHUNK = 8192
 # Outputs up to this many columns are written column by column (see evaluate).
 _STRIDED_WIDTH = 4
 
+_NDARRAY = np.ndarray
 _MATRIX = (3, 3)
 _PACK_MATRIX = struct.Struct('9d').pack
 
@@ -147,16 +148,17 @@ def plain_floats(value, shape):
     Anything else (other dtypes, nested lists, numpy scalars, batches) is for :func:`rows`.
     """
     kind = type(value)
-    if kind is float:
-        return [value] if shape == () else None
-    if kind is np.ndarray:
+    if kind is _NDARRAY:
         if value.dtype is FLOAT64 and value.shape == shape:
             return value.tolist() if len(shape) == 1 else value.ravel().tolist()
-    elif (kind is tuple or kind is list) and len(shape) == 1 and len(value) == shape[0]:
-        for entry in value:
-            if type(entry) is not float:
-                return None
-        return value
+    elif kind is tuple or kind is list:
+        if len(shape) == 1 and len(value) == shape[0]:
+            for entry in value:
+                if type(entry) is not float:
+                    return None
+            return value
+    elif kind is float and shape == ():
+        return [value]
     return None
 
 

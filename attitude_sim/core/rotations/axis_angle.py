@@ -64,8 +64,9 @@ def axis_angle_parts_kernel(xp, x, y, z, w):
     norm = xp.norm(x, y, z)
     angle = 2.0 * xp.atan2(norm, w * sign)
     half_turn = math.pi - angle < PHI_PI_TOLERANCE
-    scale = sign / (norm + (norm == 0.0))
-    ax, ay, az = x * scale, y * scale, z * scale
+    # x / |v| rather than x * (1 / |v|): the reciprocal of a subnormal |v| overflows.
+    divisor = sign * (norm + (norm == 0.0))
+    ax, ay, az = x / divisor, y / divisor, z / divisor
     leading = xp.where(xp.fabs(ax) > _SIGN_TOLERANCE, ax,
                        xp.where(xp.fabs(ay) > _SIGN_TOLERANCE, ay, az))
     flip = 1.0 - 2.0 * (half_turn & (leading < 0.0))  # at pi, flip to the canonical sign

@@ -238,6 +238,9 @@ def validate_dcm(C, tolerance=ORTHONORMALITY_TOLERANCE, project=False):
     if not project:
         return matrices
     u, _, vt = np.linalg.svd(matrices)
+    # U V^T has det +1 for det C > 0, except where C is so close to singular that round-off
+    # decides: then flip the direction of the smallest singular value (the nearest rotation).
+    u[..., :, 2] *= np.sign(np.linalg.det(u @ vt))[..., None]
     return u @ vt
 
 

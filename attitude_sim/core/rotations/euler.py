@@ -69,6 +69,7 @@ EULER_SEQUENCES = ('123', '231', '312', '132', '213', '321',
 GIMBAL_LOCK_TOLERANCE = 1e-12
 
 _TAU = 2.0 * math.pi
+_MINUS_PI = -math.pi
 # atan2(small pair, large pair) < GIMBAL_LOCK_TOLERANCE / 2  <=>  small < ratio * large.
 _LOCK_RATIO = math.tan(0.5 * GIMBAL_LOCK_TOLERANCE)
 
@@ -132,20 +133,20 @@ def euler_quaternion_kernel(xp, seq, t1, t2, t3):
 
 def quaternion_euler_kernel(xp, seq, x, y, z, w):
     """Return the angles ``(t1, t2, t3)`` and the gimbal-lock flag of any non-zero ``q``."""
+    first_axis, second_axis, _, other_axis, parity, proper, sign3 = seq
     v = (x, y, z)
+    q_i, q_j, q_k = v[first_axis], v[second_axis], parity * v[other_axis]
     # z1 = w + i q_i, z2 = q_j + i p q_k; P = a + ib, Q = c + id.
-    z2_real, z2_imag = v[seq.second], seq.parity * v[seq.other]
-    if seq.proper:
-        a, b, c, d = w, v[seq.first], z2_real, z2_imag
+    if proper:
+        a, b, c, d = w, q_i, q_j, q_k
     else:
-        a, b = w - z2_real, v[seq.first] - z2_imag
-        c, d = w + z2_real, v[seq.first] + z2_imag
+        a, b, c, d = w - q_j, q_i - q_k, w + q_j, q_i + q_k
     size_p, size_q = xp.hypot(a, b), xp.hypot(c, d)
-    if seq.proper:
+    if proper:
         middle = 2.0 * xp.atan2(size_q, size_p)
     else:
         # sin t2 = 2 Re(z1 conj z2), cos t2 = |P| |Q| (for unit q): accurate at t2 = 0 too.
-        middle = xp.atan2(2.0 * (w * z2_real + v[seq.first] * z2_imag), size_p * size_q)
+        middle = xp.atan2(2.0 * (w * q_j + q_i * q_k), size_p * size_q)
     # t2 is within GIMBAL_LOCK_TOLERANCE of singular iff atan2(smaller, larger) of |P|, |Q| is
     # within half of it. The argument of the vanishing one is undefined: t3 = 0, and t1 takes
     # the whole rotation, twice the argument of the other one (so replace the vanishing one).
@@ -158,9 +159,9 @@ def quaternion_euler_kernel(xp, seq, x, y, z, w):
     # (Booleans act as 0/1; adding 0.0 turns the -0.0 of a zero t3 into 0.0.)
     ac, bd, ad, bc = a * c, b * d, a * d, b * c
     first = xp.atan2(ad + bc, ac - bd)
-    third = seq.sign3 * xp.atan2(bc - ad, ac + bd) * (1.0 - singular)
-    first = first + _TAU * (first <= -math.pi)
-    third = third + _TAU * (third <= -math.pi)
+    third = sign3 * xp.atan2(bc - ad, ac + bd) * (1.0 - singular)
+    first = first + _TAU * (first <= _MINUS_PI)
+    third = third + _TAU * (third <= _MINUS_PI)
     return first, middle + 0.0, third, singular
 
 
