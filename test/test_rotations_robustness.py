@@ -376,3 +376,25 @@ def test_rotations_below_the_smallest_normal_float_have_finite_axes():
     # The rotation vector keeps its direction down there: 2 epsilon / w.
     np.testing.assert_allclose(rot.quaternion_to_rotation_vector([0.0, 3e-310, 4e-310, 1.0]),
                                [0.0, 6e-310, 8e-310], rtol=1e-6, atol=0)
+
+
+def test_one_rotation_as_floats_list_or_array_gives_the_same_result():
+    # Tuples of Python floats (a state tuple, message fields) take the cheap coercion, lists of
+    # numpy scalars and integer arrays the general one: the results are the same bits.
+    q = random_quaternions(1, seed=90)[0]
+    angles, v = np.array([0.3, -1.2, 2.8]), np.array([1.0, -2.0, 0.5])
+    calls = [(rot.quaternion_to_euler, (q, '313'), {'return_singular': True}),
+             (rot.quaternion_to_rotation_vector, (q,), {}), (rot.quaternion_canonical, (-q,), {}),
+             (rot.quaternion_to_dcm, (q,), {}), (rot.quaternion_to_axis_angle, (q,), {}),
+             (rot.quaternion_rotate_vector, (q, v), {}), (rot.euler_to_quaternion, (angles,), {}),
+             (rot.body_rates_to_euler_rates, (angles, v), {'return_singular': True}),
+             (rot.axis_angle_to_quaternion, (v, 0.7), {})]
+    for function, args, kwargs in calls:
+        expected = function(*args, **kwargs)
+        for form in (lambda a: tuple(a.tolist()), lambda a: a.tolist(), list):
+            converted = [form(a) if isinstance(a, np.ndarray) else a for a in args]
+            result = function(*converted, **kwargs)
+            for got, want in zip(result if isinstance(result, tuple) else (result,),
+                                 expected if isinstance(expected, tuple) else (expected,)):
+                assert np.array_equal(got, want), (function.__name__, form)
+    assert rot.quaternion_to_dcm(np.array([0, 0, 0, 2])).tolist() == EYE.tolist()  # ints
