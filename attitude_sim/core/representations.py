@@ -41,7 +41,8 @@ import numpy as np
 #: A given quaternion or axis whose norm differs from 1 by more than this is reported as
 #: normalised; typed values (``0.7071``) miss 1 by ~1e-5, round-off by ~1e-16.
 NORM_TOLERANCE = 1e-9
-#: A DCM whose ``max|C C^T - I|`` is within this is a rotation up to round-off: accepted silently.
+#: A DCM whose ``max|C C^T - I|`` is within this is accepted silently (the rotations module then
+#: reads it as its nearest rotation, as it does any matrix it accepts).
 DCM_EXACT_TOLERANCE = 1e-9
 #: Up to this orthonormality error a DCM (typed with a few digits, e.g. 0.866) is projected to
 #: the nearest rotation with a warning; beyond it the input is refused as not a rotation.

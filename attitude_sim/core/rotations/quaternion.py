@@ -82,8 +82,9 @@ def quaternion_multiply(p, q):
     Parameters
     ----------
     p, q : array_like, shape (4,) or (N, 4)
-        Quaternions ``(x, y, z, w)``; one of them may be a single quaternion broadcast over the
-        other's batch. Not normalised (this is algebra, not a rotation check).
+        Quaternions ``(x, y, z, w)``, any finite values; one of them may be a single quaternion
+        broadcast over the other's batch. Not normalised (this is algebra, not a rotation
+        check).
 
     Returns
     -------
