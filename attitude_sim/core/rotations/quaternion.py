@@ -104,8 +104,11 @@ def quaternion_multiply(p, q):
                                                 _dispatch.finite_rows(q, _Q, 'q'))
     p_values, p_exponent = _dispatch.split_exponent(p_values, p_count)
     q_values, q_exponent = _dispatch.split_exponent(q_values, q_count)
-    product = _dispatch.run(multiply_kernel, ((p_values, p_count), (q_values, q_count)), (_Q,),
-                            ('p', 'q'))[0]
+    if p_count is None and q_count is None:
+        product = np.array(multiply_kernel(MATH, *p_values, *q_values))
+    else:
+        product = _dispatch.run(multiply_kernel, ((p_values, p_count), (q_values, q_count)),
+                                (_Q,), ('p', 'q'))[0]
     return _dispatch.restore(product, p_exponent + q_exponent, 'p (x) q')
 
 
@@ -178,10 +181,14 @@ def quaternion_rotate_vector(q, v):
         vector's entry would exceed the float range (only for ``|v|`` near 1.8e308).
 
     """
-    q_in = checked_quaternions(q)
+    q_values, q_count = checked_quaternions(q)
     v_values, v_count = _dispatch.finite_rows(v, _V, 'v')
     v_values, v_exponent = _dispatch.split_exponent(v_values, v_count)
-    rotated = _dispatch.run(_rotate_kernel, (q_in, (v_values, v_count)), (_V,), ('q', 'v'))[0]
+    if q_count is None and v_count is None:  # once per published sample: no batch machinery
+        rotated = np.array(_rotate_kernel(MATH, *q_values, *v_values))
+    else:
+        rotated = _dispatch.run(_rotate_kernel, ((q_values, q_count), (v_values, v_count)),
+                                (_V,), ('q', 'v'))[0]
     return _dispatch.restore(rotated, v_exponent, 'R(q) v')
 
 
