@@ -41,14 +41,22 @@ def _inertia(values):
 
 
 def _norm(values):
-    """Euclidean norm that neither overflows nor underflows (inputs are finite)."""
+    """
+    Return the Euclidean norm of finite ``values`` and its text, neither over- nor underflowing.
+
+    A norm beyond the float range (four components of 1e308) is written as a product.
+    """
     largest = max(abs(v) for v in values)
-    return largest * math.hypot(*(v / largest for v in values)) if largest else 0.0
+    if not largest:
+        return 0.0, '0'
+    ratio = math.hypot(*(v / largest for v in values))
+    norm = largest * ratio
+    return norm, f'{norm:.9g}' if math.isfinite(norm) else f'{ratio:.9g} x {largest:.9g}'
 
 
 def nonzero_quaternion(values):
     """Return ``values`` unless they are the zero quaternion (refused: not a rotation)."""
-    if not _norm(values) > 0.0:
+    if not _norm(values)[0] > 0.0:
         raise ValueError('the zero quaternion is not a rotation')
     return values
 
@@ -131,9 +139,9 @@ def attitude_from_parameters(quaternion, roll_pitch_yaw,
     warnings = []
     result = (0.0, 0.0, 0.0, 1.0)
     if quaternion is not None:
-        norm = _norm(quaternion)
+        norm, text = _norm(quaternion)
         if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-            warnings.append(f'{names[0]} has norm {norm:.9g}; normalised')
+            warnings.append(f'{names[0]} has norm {text}; normalised')
         result = tuple(float(v) for v in quaternion_normalize(quaternion))
     if roll_pitch_yaw is not None:
         roll, pitch, yaw = roll_pitch_yaw
