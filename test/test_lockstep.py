@@ -7,6 +7,8 @@ The truth is the pure simulator fed the same commands at the same samples (and, 
 the ROS-free control law): in lockstep the node's trajectory must equal it to the bit.
 """
 
+import time
+
 from attitude_sim.core.control import SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
@@ -311,6 +313,10 @@ def test_installed_plant_and_controller_close_the_loop_in_lockstep():
                        probe.count_subscribers(torques) >= 2 and
                        all(s.get_publisher_count() > 0 for s in probe.subscriptions),
                        DEADLINE_S, 'plant and controller')
+            # This probe's readers matched; the writers' side of those matches (the
+            # controller's torque writer to this probe) completes a moment later, unobservable
+            # from here: without a margin the probe may miss the first answers.
+            time.sleep(1.0)
             pause.call_async(SetBool.Request(data=False))
             spin_until(executor, lambda: len({stamp_ns(m) for m in got.messages[torques]})
                        >= samples, DEADLINE_S, f'{samples} answered samples')
