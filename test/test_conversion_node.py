@@ -252,6 +252,21 @@ def test_malformed_input_is_dropped_and_the_node_lives_on(capfd):
         assert text in log, text
 
 
+def test_finite_rates_whose_euler_rates_overflow_give_euler_out_only(capfd):
+    # Near (not at) the 3-2-1 rate singularity, 1e305 rad/s has Euler rates beyond the float
+    # range: the attitude is still answered, the rates are not (never inf).
+    near = Rotation.from_euler('ZYX', [0.3, math.pi / 2 - 1e-5, 0.1])
+    with ros_context() as (context, executor):
+        rig = Rig(context, executor)
+        rig.send('imu_in', imu(1, near.as_quat(), (1e305, 0.0, 1e305)), expect=('euler_out',))
+        rig.send('imu_in', imu(2, near.as_quat(), (0.1, 0.0, 0.1)),
+                 expect=('euler_out', 'euler_rates_out'))
+    assert [stamp_ns(m) // 1_000_000 for m in rig.messages('euler_out')] == [1, 2]
+    assert [stamp_ns(m) // 1_000_000 for m in rig.messages('euler_rates_out')] == [2]
+    assert all(np.all(np.isfinite(xyz(m))) for t in OUTPUTS for m in rig.messages(t))
+    assert 'exceed the float range' in capfd.readouterr().err
+
+
 @pytest.mark.parametrize('sequence, angles', [
     ('321', (0.7, math.pi / 2, 0.2)),      # pitch +90 deg
     ('321', (-0.4, -math.pi / 2, 1.1)),    # pitch -90 deg

@@ -72,8 +72,9 @@ import math
 import sys
 
 from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUENCES,
-                                         euler_to_quaternion, quaternion_canonical,
-                                         quaternion_to_euler, quaternion_to_rotation_vector)
+                                         euler_to_quaternion, OutOfRangeError,
+                                         quaternion_canonical, quaternion_to_euler,
+                                         quaternion_to_rotation_vector)
 from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec
@@ -303,8 +304,14 @@ class ConversionNode(Node):
             self._logger.warning(f'imu_in: non-finite angular_velocity {omega}: euler_out '
                                  'only, no rates', throttle_duration_sec=WARN_THROTTLE_S)
             return (euler,)
-        rates, singular = body_rates_to_euler_rates(angles, omega, self._sequence,
-                                                    return_singular=True)
+        try:
+            rates, singular = body_rates_to_euler_rates(angles, omega, self._sequence,
+                                                        return_singular=True)
+        except OutOfRangeError:
+            # Finite rates whose Euler rates would not be (1e305 rad/s near the singularity).
+            self._logger.warning(f'imu_in: Euler-angle rates of {omega} exceed the float range: '
+                                 'euler_out only, no rates', throttle_duration_sec=WARN_THROTTLE_S)
+            return (euler,)
         if singular:
             self._logger.warning(
                 f'imu_in: Euler-rate singularity of sequence {self._sequence} (middle angle '
