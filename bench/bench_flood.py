@@ -1,7 +1,7 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-Torque flood benchmark: does a command sent after a flood act at once, and stay in force?
+Torque flood benchmark: a command sent after a flood acts at once and stays in force.
 
 The installed ``attitude_node`` (real time, 1 kHz, 100 Hz samples, I = identity so that
 ``dw/dt = M``: any torque shows as changing body rates) is flooded by two publisher processes
@@ -35,7 +35,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
-FLOODER = textwrap.dedent('''
+FLOODER = textwrap.dedent("""
     import random, sys, time
     import rclpy
     from geometry_msgs.msg import Vector3Stamped
@@ -54,7 +54,7 @@ FLOODER = textwrap.dedent('''
         publisher.publish(message)
         sent += 1
     print(sent, time.time_ns(), flush=True)
-''')
+""")
 
 
 def rss_kib(pid):
