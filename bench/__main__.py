@@ -9,7 +9,8 @@ Each prints its own table with its baseline measured in the same run; the README
 import importlib
 import sys
 
-BENCHMARKS = ('bench_rotations', 'bench_dynamics', 'bench_node', 'bench_conversion_node')
+BENCHMARKS = ('bench_rotations', 'bench_dynamics', 'bench_spacecraft', 'bench_node',
+              'bench_conversion_node')
 
 
 def main(argv=None):

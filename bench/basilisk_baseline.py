@@ -33,7 +33,8 @@ import time
 import numpy as np
 
 
-def _mrp_from_quaternion(q):
+def mrp_from_quaternion(q):
+    """Return the short-rotation MRP ``sigma_BN`` (``|sigma| <= 1``) of our quaternion."""
     q = np.asarray(q, dtype=float)
     q = q / np.linalg.norm(q)
     if q[3] < 0.0:
@@ -41,10 +42,28 @@ def _mrp_from_quaternion(q):
     return q[:3] / (1.0 + q[3])
 
 
-def _quaternions_from_mrp(sigma):
+def quaternions_from_mrp(sigma):
+    """Return our quaternions ``(N, 4)`` from Basilisk's MRPs ``(N, 3)``."""
     sigma = np.asarray(sigma, dtype=float)
     squared = np.sum(sigma * sigma, axis=1, keepdims=True)
     return np.hstack([2.0 * sigma / (1.0 + squared), (1.0 - squared) / (1.0 + squared)])
+
+
+def timed_segments(sim, starts, duration, switch):
+    """
+    Run an initialised simulation to ``duration`` s, calling ``switch(k)`` at ``starts[k]``.
+
+    Returns the wall time of the ``ExecuteSimulation`` calls alone, s.
+    """
+    wall = 0.0
+    for k, end in enumerate(list(starts[1:]) + [duration]):
+        sim.ConfigureStopTime(int(round(end * 1e9)))
+        start = time.perf_counter()
+        sim.ExecuteSimulation()
+        wall += time.perf_counter() - start
+        if k + 1 < len(starts):
+            switch(k + 1)
+    return wall
 
 
 def run_config(job, config):
@@ -60,7 +79,7 @@ def run_config(job, config):
     craft.hub.mHub = 100.0
     craft.hub.r_BcB_B = [[0.0], [0.0], [0.0]]
     craft.hub.IHubPntBc_B = [list(map(float, row)) for row in job['inertia']]
-    craft.hub.sigma_BNInit = [[float(v)] for v in _mrp_from_quaternion(job['q0'])]
+    craft.hub.sigma_BNInit = [[float(v)] for v in mrp_from_quaternion(job['q0'])]
     craft.hub.omega_BN_BInit = [[float(v)] for v in job['omega0']]
     integrator = {
         'rk4': svIntegrators.svIntegratorRK4,
@@ -81,20 +100,16 @@ def run_config(job, config):
     recorder = craft.scStateOutMsg.recorder(int(round(job['sample'] * 1e9)))
     sim.AddModelToTask('hub', recorder)
     sim.InitializeSimulation()
-    boundaries = [t for t, _ in torques[1:]] + [job['duration']]
-    wall = 0.0
-    for k, end in enumerate(boundaries):
-        sim.ConfigureStopTime(int(round(end * 1e9)))
-        start = time.perf_counter()
-        sim.ExecuteSimulation()
-        wall += time.perf_counter() - start
-        if k + 1 < len(torques):
-            effector.extTorquePntB_B = [[float(v)] for v in torques[k + 1][1]]
+
+    def switch(k):
+        effector.extTorquePntB_B = [[float(v)] for v in torques[k][1]]
+
+    wall = timed_segments(sim, [t for t, _ in torques], job['duration'], switch)
     return {
         'wall': wall,
         'steps': int(round(job['duration'] / config['dt'])),
         'times': (np.asarray(recorder.times()) * 1e-9).tolist(),
-        'q': _quaternions_from_mrp(recorder.sigma_BN).tolist(),
+        'q': quaternions_from_mrp(recorder.sigma_BN).tolist(),
         'omega': np.asarray(recorder.omega_BN_B).tolist(),
     }
 

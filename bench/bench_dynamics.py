@@ -34,7 +34,6 @@ compilation) is excluded and reported separately where it matters.
 """
 
 import argparse
-import json
 import math
 import os
 from pathlib import Path
@@ -47,12 +46,12 @@ from attitude_sim.core.dynamics import AttitudeModel, Inertia, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations import quaternion_angle_between, quaternion_to_rotation_matrix
 from attitude_sim.core.torques import InertialTorque
-from bench.common import microseconds_per_call, print_table
+from bench.common import (BASILISK_SITE as SITE, microseconds_per_call, print_table,
+                          run_basilisk_script)
 import numpy as np
 from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
-SITE = ROOT / 'bench' / '.site'
 REQUIREMENTS = ROOT / 'bench' / 'requirements-bench.txt'
 BASILISK_SCRIPT = ROOT / 'bench' / 'basilisk_baseline.py'
 
@@ -253,12 +252,7 @@ def run_basilisk(problem, configs, repeats):
                      'abs_tol': None if tol is None else tol * 1e-2}
                     for i, dt, tol in configs],
     }
-    environment = dict(os.environ, PYTHONPATH=str(SITE))
-    result = subprocess.run([sys.executable, str(BASILISK_SCRIPT)], input=json.dumps(job),
-                            capture_output=True, text=True, env=environment, timeout=1800)
-    if result.returncode:
-        raise RuntimeError(' '.join(result.stderr.strip().splitlines()[-3:]))
-    output = json.loads(result.stdout.strip().splitlines()[-1])
+    output = run_basilisk_script(BASILISK_SCRIPT.name, job)
     for record in output['results']:
         times = np.array(record['times'])
         if times.size != problem.times.size or np.max(np.abs(times - problem.times)) > 1e-6:

@@ -2,7 +2,32 @@
 # SPDX-License-Identifier: Apache-2.0
 """Timing and table helpers shared by the benchmark scripts in ``bench/``."""
 
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
 import time
+
+#: Where the benchmarks install Basilisk (git-ignored; never the runtime venv).
+BASILISK_SITE = Path(__file__).resolve().parent / '.site'
+
+
+def run_basilisk_script(name, job):
+    """
+    Run ``bench/<name>`` on ``job`` in a subprocess that sees Basilisk; return its JSON line.
+
+    The script reads the job as JSON on stdin and prints one JSON line last; Basilisk is on its
+    ``PYTHONPATH`` (:data:`BASILISK_SITE`) and nowhere else. A failure raises RuntimeError
+    with the end of its standard error.
+    """
+    environment = dict(os.environ, PYTHONPATH=str(BASILISK_SITE))
+    result = subprocess.run([sys.executable, str(Path(__file__).resolve().parent / name)],
+                            input=json.dumps(job), capture_output=True, text=True,
+                            env=environment, timeout=1800)
+    if result.returncode:
+        raise RuntimeError(' '.join(result.stderr.strip().splitlines()[-3:]))
+    return json.loads(result.stdout.strip().splitlines()[-1])
 
 
 def microseconds_per_call(function, number=2000, repeat=7):

@@ -146,7 +146,7 @@ class FreeRotor:
         return self.spin_inertia * own[0] * (along + 0.5 * own[0])
 
     def exchange(self, t, own, inputs):
-        return self.momentum(own) + tuple(-self.motor_torque * g for g in self.axis) + (None,)
+        return tuple(-self.motor_torque * g for g in self.axis) + (None,)
 
     def rates(self, own, detail, ax, ay, az):
         along = sum(g * a for g, a in zip(self.axis, (ax, ay, az)))

@@ -407,6 +407,8 @@ def test_stability_limit_bounds_the_growth_per_step(name):
 def test_stability_limits_known_in_closed_form():
     # RK4's imaginary-axis boundary is 2 sqrt(2); cf4's linear components are RK4's.
     assert INTEGRATORS['rk4'].stability_limit == pytest.approx(2.0 * math.sqrt(2.0), abs=1e-3)
+    # On the negative real axis RK4 is stable to 2.785 (the real root of |R(x)| = 1).
+    assert INTEGRATORS['rk4'].real_stability_limit == pytest.approx(2.7853, abs=1e-3)
     assert INTEGRATORS['cf4'].stability_limit == INTEGRATORS['rk4'].stability_limit
     assert INTEGRATORS['rk8'].stability_limit > INTEGRATORS['rk4'].stability_limit
 

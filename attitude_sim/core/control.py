@@ -188,3 +188,45 @@ def _shorter(quaternion):
     """``q`` or ``-q``, whichever has ``w >= 0`` (the shorter rotation of the two)."""
     quaternion = np.asarray(quaternion, dtype=float)
     return -quaternion if quaternion[3] < 0.0 else quaternion
+
+
+class BDotController:
+    """
+    B-dot detumbling: ``m = -k dB/dt``, the field's rate in body axes, clipped per axis.
+
+    A magnetometer reading ``B`` (T, body axes) rotates in the body as the body turns,
+    ``dB/dt = -w × B`` (plus the orbit's far slower change), so ``m = -k dB/dt`` gives the
+    torque ``m × B = -k (w × B) × B``, which opposes the part of ``w`` across ``B``: the
+    kinetic energy can only fall (``dT/dt = w · (m × B) = -k |w × B|^2 <= 0`` without
+    saturation). ``dB/dt`` is the backward difference of successive readings.
+
+    Parameters
+    ----------
+    gain : float
+        ``k`` > 0, A m^2 s / T.
+    max_dipole : float
+        Per-axis limit of the command, A m^2 (> 0).
+
+    """
+
+    def __init__(self, gain, max_dipole):
+        if not gain > 0.0 or not max_dipole > 0.0:
+            raise ValueError('gain and max_dipole must be positive')
+        self.gain = float(gain)
+        self.max_dipole = float(max_dipole)
+        self._previous = None
+
+    def dipole(self, time_s, field_body):
+        """
+        Return the dipole command (A m^2, body axes) for a reading at ``time_s`` (s).
+
+        The first reading (and one at the same time as the last) gives zero: no rate yet.
+        """
+        field = tuple(float(v) for v in field_body)
+        previous, self._previous = self._previous, (float(time_s), field)
+        if previous is None or time_s <= previous[0]:
+            return (0.0, 0.0, 0.0)
+        scale = -self.gain / (time_s - previous[0])
+        limit = self.max_dipole
+        return tuple(min(limit, max(-limit, scale * (now - before))) + 0.0
+                     for now, before in zip(field, previous[1]))

@@ -246,7 +246,8 @@ def symmetric_product(elements, x, y, z):
             sxz * x + syz * y + szz * z)
 
 
-def _upper_triangle(tensor):
+def upper_triangle(tensor):
+    """Return ``(Sxx, Sxy, Sxz, Syy, Syz, Szz)`` of a symmetric ``(3, 3)`` tensor, as floats."""
     return tuple(float(tensor[i][j]) for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))
 
 
@@ -261,14 +262,23 @@ class Inputs:
     torque_inertial : tuple of 3 float
         Commanded torque in inertial axes, N m (read by
         :class:`~attitude_sim.core.torques.InertialTorque`).
+    wheel_torques : tuple of float
+        Commanded motor torque per reaction wheel, N m (read by
+        :class:`~attitude_sim.core.wheels.ReactionWheels`).
+    dipole : tuple of 3 float
+        Magnetic dipole, A m^2, body axes, after saturation and with the residual (read by
+        :class:`~attitude_sim.core.torques.MagneticTorque`).
 
     """
 
-    __slots__ = ('torque', 'torque_inertial')
+    __slots__ = ('torque', 'torque_inertial', 'wheel_torques', 'dipole')
 
-    def __init__(self, torque=(0.0, 0.0, 0.0), torque_inertial=(0.0, 0.0, 0.0)):
+    def __init__(self, torque=(0.0, 0.0, 0.0), torque_inertial=(0.0, 0.0, 0.0), wheel_torques=(),
+                 dipole=(0.0, 0.0, 0.0)):
         self.torque = tuple(torque)
         self.torque_inertial = tuple(torque_inertial)
+        self.wheel_torques = tuple(wheel_torques)
+        self.dipole = tuple(dipole)
 
 
 class AttitudeModel:
@@ -287,14 +297,13 @@ class AttitudeModel:
         - ``size``: number of state entries it owns (they follow the rates, in this order);
         - ``free_inertia``: ``(3, 3)`` array, the part of ``inertia`` that turns relative to
           the body (``L_e``), kg m^2;
-        - ``exchange(t, own, inputs) -> (hx, hy, hz, tx, ty, tz, detail)``: its momentum
-          relative to the body (N m s), the torque it applies to the body (N m, ``-tau_e``) and
-          anything :meth:`rates` needs, given its own state entries ``own`` (a tuple);
+        - ``momentum(own) -> (hx, hy, hz)``: its angular momentum relative to the body (N m s,
+          body axes) given its own state entries ``own`` (a tuple; floats or numpy columns);
+        - ``exchange(t, own, inputs) -> (tx, ty, tz, detail)``: the torque it applies to the
+          body (N m, ``-tau_e``) and anything ``rates`` needs;
         - ``rates(own, detail, ax, ay, az)``: the derivative of its entries given the body's
           angular acceleration ``(ax, ay, az)``, rad/s^2;
-        - ``momentum(own)`` and ``energy(w, own)``: its momentum relative to the body (the
-          ``h_e`` of :meth:`exchange`) and its share of the kinetic energy (J), on floats or
-          numpy columns alike.
+        - ``energy(w, own)``: its share of the kinetic energy, J (floats or numpy columns).
 
     Raises
     ------
@@ -318,7 +327,7 @@ class AttitudeModel:
         self.torques = tuple(torques)
         self.effectors = tuple(effectors)
         self.manifold = UnitQuaternionBlock(0)
-        self._inertia_elements = _upper_triangle(self.inertia.tensor)
+        self._inertia_elements = upper_triangle(self.inertia.tensor)
         rate_tensor = self.inertia.tensor - sum(
             (np.asarray(effector.free_inertia, dtype=float) for effector in self.effectors),
             np.zeros((3, 3)))
@@ -328,7 +337,7 @@ class AttitudeModel:
                 'the effectors turn %.6g kg m^2 or more of the inertia about some axis than the '
                 'spacecraft has: I - sum L_e has eigenvalue %.6g' % (
                     float(np.linalg.eigvalsh(self.inertia.tensor)[0]) - smallest, smallest))
-        self._rate_inverse_elements = _upper_triangle(np.linalg.inv(rate_tensor))
+        self._rate_inverse_elements = upper_triangle(np.linalg.inv(rate_tensor))
         self._slices = []
         start = 7
         for effector in self.effectors:
@@ -372,7 +381,8 @@ class AttitudeModel:
             exchanges = []
             for effector, start, stop in self._slices:
                 own = state[start:stop]
-                ehx, ehy, ehz, etx, ety, etz, detail = effector.exchange(t, own, inputs)
+                ehx, ehy, ehz = effector.momentum(own)
+                etx, ety, etz, detail = effector.exchange(t, own, inputs)
                 hx += ehx
                 hy += ehy
                 hz += ehz

@@ -169,7 +169,7 @@ class IntegratorMethod:
     @functools.cached_property
     def stability_limit(self):
         """
-        Return the imaginary-axis stability limit of the table.
+        Return the imaginary-axis stability limit of the table (oscillation: ``|w| dt``).
 
         The largest ``y`` (to 1e-3) such that ``|R(i y')| <= 1 + 1e-9`` for every ``y' <= y``,
         with ``R(z) = 1 + z b^T (I - z A)^-1 1`` the stability function of the Butcher tableau
@@ -177,15 +177,25 @@ class IntegratorMethod:
         extrapolation's ``|R| - 1`` of a few 1e-9 near ``y = 1``: below 1e-9 per step an error
         grows by less than 1e-3 over a million steps.
         """
+        return self._stability_bound(1j)
+
+    @functools.cached_property
+    def real_stability_limit(self):
+        """Return the same bound on the negative real axis (decay, e.g. friction: ``c dt / J``)."""
+        return self._stability_bound(-1.0)
+
+    def _stability_bound(self, direction):
         a, b, _ = (np.array(part) for part in self.butcher_tableau())
-        z = 1j * np.arange(1, 40001) * 1e-3
+        z = direction * np.arange(1, 40001) * 1e-3
         stages = []
         for row in a:
             stages.append(1.0 + z * sum(coefficient * stage for coefficient, stage
                                         in zip(row, stages) if coefficient))
         growth = np.abs(1.0 + z * sum(weight * stage for weight, stage in zip(b, stages)))
         unstable = np.flatnonzero(growth > 1.0 + 1e-9)
-        return float(z[unstable[0] - 1].imag) if unstable.size else float(z[-1].imag)
+        if not unstable.size:
+            return float(abs(z[-1]))
+        return float(abs(z[unstable[0] - 1])) if unstable[0] else 0.0
 
     def accurate_rate(self, dt):
         """

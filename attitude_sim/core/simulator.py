@@ -42,10 +42,10 @@ from fractions import Fraction
 import math
 from typing import NamedTuple
 
-from attitude_sim.core.dynamics import AttitudeModel, Inputs
+from attitude_sim.core.dynamics import Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations import quaternion_to_euler
-from attitude_sim.core.torques import InertialTorque
+from attitude_sim.core.spacecraft import Spacecraft
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
 _ZERO = (0.0, 0.0, 0.0)
@@ -74,6 +74,24 @@ class SimulatorConfig:
         A command older than this is treated as zero; 0 holds it forever.
     max_torque : float
         Per-component saturation, N m; 0 means none.
+    wheels : tuple of attitude_sim.core.wheels.ReactionWheel
+        Reaction wheels, in the order of their speeds and commands; () = none. ``inertia`` is
+        then the whole spacecraft with the wheels locked.
+    initial_wheel_speeds : tuple of float
+        rad/s relative to the body, one per wheel; () = all at rest.
+    orbit : attitude_sim.core.orbit.CircularOrbit or None
+        The orbit; the inertial frame is then ECI. Needed by the two below.
+    gravity_gradient : bool
+        Apply the gravity-gradient torque.
+    magnetic_field : attitude_sim.core.geomagnetic.TiltedDipole or None
+        The geomagnetic field (samples report it in body axes).
+    max_dipole : tuple of 3 float or None
+        Magnetorquers: per-axis limit of the commanded dipole, A m^2; None = no magnetorquers.
+    residual_dipole : tuple of 3 float
+        Constant spacecraft dipole, A m^2, body axes (acts whenever a field is configured).
+
+    Every part after ``max_torque`` is off unless configured: a configuration without them
+    integrates exactly the rigid body of the earlier releases, bit for bit.
 
     """
 
@@ -85,6 +103,13 @@ class SimulatorConfig:
     publish_rate: float
     torque_timeout_ns: int = 0
     max_torque: float = 0.0
+    wheels: tuple = ()
+    initial_wheel_speeds: tuple = ()
+    orbit: object = None
+    gravity_gradient: bool = False
+    magnetic_field: object = None
+    max_dipole: tuple = None
+    residual_dipole: tuple = (0.0, 0.0, 0.0)
 
 
 class Euler321(NamedTuple):
@@ -120,6 +145,29 @@ class Sample(NamedTuple):
     accuracy_exceeded : bool
         ``|w|`` beyond the rate at which the integrator keeps its accuracy promise.
 
+    The parts of the spacecraft that are configured add (else the defaults, () or None):
+
+    wheel_speeds : tuple of float
+        rad/s, relative to the body, about each wheel's axis.
+    wheel_torques : tuple of float
+        Torque on each wheel after saturation, the speed limit and friction, N m (the body
+        feels the opposite, about the wheel's axis).
+    wheel_saturated, wheel_speed_limited : tuple of bool
+        Per wheel: the command exceeded ``max_torque``; the motor torque was cut at
+        ``max_speed``.
+    wheel_momentum : tuple of 3 float
+        The wheels' share of ``angular_momentum`` (relative to the body), N m s, inertial axes.
+    position, velocity : tuple of 3 float
+        Orbit position and velocity, ECI, m and m/s.
+    attitude_lvlh : tuple of 4 float
+        The body's orientation relative to LVLH (z nadir, y opposite the orbit normal).
+    magnetic_field : tuple of 3 float
+        Geomagnetic field in body axes, T.
+    dipole : tuple of 3 float
+        Applied dipole (command after saturation, plus the residual), A m^2, body axes.
+    gravity_gradient_torque, magnetic_torque : tuple of 3 float
+        N m, body axes.
+
     """
 
     time_ns: int
@@ -131,6 +179,18 @@ class Sample(NamedTuple):
     kinetic_energy: float
     quaternion_norm_error: float
     accuracy_exceeded: bool
+    wheel_speeds: tuple = ()
+    wheel_torques: tuple = ()
+    wheel_saturated: tuple = ()
+    wheel_speed_limited: tuple = ()
+    wheel_momentum: tuple = (0.0, 0.0, 0.0)
+    position: tuple = None
+    velocity: tuple = None
+    attitude_lvlh: tuple = None
+    magnetic_field: tuple = None
+    dipole: tuple = None
+    gravity_gradient_torque: tuple = None
+    magnetic_torque: tuple = None
 
 
 class RateLimits(NamedTuple):
@@ -159,20 +219,35 @@ def startup_check(config):
     Returns
     -------
     error : str or None
-        Why the simulator would halt at once (initial rates beyond the stability limit), in
-        one sentence naming the values; None when it can start.
+        Why the simulator would halt at once or integrate nonsense (initial rates beyond the
+        stability limit; a wheel faster than its ``max_speed``; wheel friction too stiff for
+        the step, ``viscous dt / J`` beyond the method's real-axis limit), in one sentence
+        naming the values; None when it can start.
     warning : str or None
         Initial rates beyond the accuracy promise; None when within it.
 
     """
+    method = INTEGRATORS[config.integrator]
     limits = rate_limits(config.integrator, config.integration_step_ns)
     rate = math.sqrt(sum(float(v) * float(v) for v in config.initial_body_rates))
+    dt = config.integration_step_ns / NANOSECONDS_PER_SECOND
     dt_text = _seconds_text(config.integration_step_ns)
     if not rate <= limits.stable:
         return ('initial body rates |w| = %.6g rad/s cannot be integrated with %s at %s: the '
                 'stability limit is %.6g rad/s (|w| dt <= %.3g); use a shorter '
                 'integration_step' % (rate, config.integrator, dt_text, limits.stable,
-                                      INTEGRATORS[config.integrator].stability_limit)), None
+                                      method.stability_limit)), None
+    speeds = tuple(config.initial_wheel_speeds) or (0.0,) * len(config.wheels)
+    for index, (wheel, speed) in enumerate(zip(config.wheels, speeds)):
+        if not abs(float(speed)) <= wheel.max_speed:
+            return ('initial speed %.6g rad/s of wheel %d exceeds its max_speed %.6g rad/s'
+                    % (speed, index, wheel.max_speed)), None
+        stiffness = wheel.viscous_friction * dt / wheel.spin_inertia
+        if stiffness > method.real_stability_limit:
+            return ('viscous friction of wheel %d decays at %.6g /s, too fast for %s at %s '
+                    '(viscous dt / J = %.3g > %.3g); use a shorter integration_step'
+                    % (index, stiffness / dt, config.integrator, dt_text, stiffness,
+                       method.real_stability_limit)), None
     if rate > limits.accurate:
         return None, ('initial body rates |w| = %.6g rad/s exceed %.6g rad/s, up to which %s at '
                       '%s holds the attitude to 1e-9 rad over 10 minutes' % (
@@ -192,12 +267,12 @@ class AttitudeSimulator:
         self._step_ns = int(config.integration_step_ns)
         if self._step_ns <= 0:
             raise ValueError('integration_step_ns must be a positive integer')
-        model = AttitudeModel(config.inertia)
-        self._model = model
+        spacecraft = self._spacecraft = Spacecraft(config)
+        self._model = spacecraft.model
         # One stepper per command frame: the inertial command is a torque term of the model,
         # evaluated only while such a command is in force.
-        self._steppers = (make_stepper(config.integrator, model),
-                          make_stepper(config.integrator, model.with_torques(InertialTorque())))
+        self._steppers = (make_stepper(config.integrator, spacecraft.model),
+                          make_stepper(config.integrator, spacecraft.model_with_inertial_torque))
         self._limits = rate_limits(config.integrator, self._step_ns)
         self._stable_rate_square = self._limits.stable ** 2
         self._accurate_rate_square = self._limits.accurate ** 2
@@ -210,9 +285,14 @@ class AttitudeSimulator:
 
     # -- state -----------------------------------------------------------------------------
     def reset(self):
-        """Return to the initial state at t = 0, forget the torque command, clear a halt."""
+        """Return to the initial state at t = 0, forget the commands, clear a halt."""
         self._state = tuple(float(v) for v in self._config.initial_quaternion) + \
-            tuple(float(v) for v in self._config.initial_body_rates)
+            tuple(float(v) for v in self._config.initial_body_rates) + \
+            self._spacecraft.initial_wheel_speeds
+        if self._spacecraft.wheels is not None:
+            self.set_wheel_torque_command((0.0,) * self._spacecraft.wheels.size)
+        if self._spacecraft.magnetic is not None:
+            self._inputs.dipole = self._spacecraft.magnetic.applied_dipole((0.0,) * 3)[0]
         self._time_ns = 0
         self._steps_taken = 0
         self._last_sample_ns = -1
@@ -322,6 +402,39 @@ class AttitudeSimulator:
         self._torque_inertial = False
         self._torque_received_ns = 0
         self._saturate()
+
+    def set_wheel_torque_command(self, torques):
+        """
+        Hold the motor torque commands (N m, one per wheel) from the next step on.
+
+        Each is clipped to the wheel's ``max_torque`` and cut at its speed limit as it runs
+        (see :mod:`attitude_sim.core.wheels`); held until the next command or :meth:`reset`.
+        Raises ``ValueError`` without wheels, or for a wrong count or non-finite values (the
+        previous command then stays).
+        """
+        wheels = self._spacecraft.wheels
+        values = tuple(float(v) for v in torques)
+        if wheels is None:
+            raise ValueError('no reaction wheels are configured')
+        if len(values) != wheels.size or not all(math.isfinite(v) for v in values):
+            raise ValueError(f'wheel torques must be {wheels.size} finite numbers, got {values!r}')
+        self._inputs.wheel_torques = values
+
+    def set_dipole_command(self, dipole):
+        """
+        Hold the magnetorquers' dipole command (A m^2, body axes) from the next step on.
+
+        Clipped per axis to ``max_dipole``; the residual dipole is added. Returns the per-axis
+        saturation flags. Raises ``ValueError`` without magnetorquers, or for a non-finite or
+        wrongly sized dipole (the previous command then stays).
+        """
+        values = tuple(float(v) for v in dipole)
+        if not self._spacecraft.has_magnetorquers:
+            raise ValueError('no magnetorquers are configured (max_dipole)')
+        if len(values) != 3 or not all(math.isfinite(v) for v in values):
+            raise ValueError(f'dipole must be 3 finite numbers, got {values!r}')
+        self._inputs.dipole, saturated = self._spacecraft.magnetic.applied_dipole(values)
+        return saturated
 
     def _saturate(self):
         limit = self._max_torque
@@ -461,4 +574,6 @@ class AttitudeSimulator:
             kinetic_energy=self._model.kinetic_energy(state),
             quaternion_norm_error=self._last_stepper.norm_error,
             accuracy_exceeded=self._accuracy_exceeded,
+            **self._spacecraft.outputs(self._time_ns / NANOSECONDS_PER_SECOND, state,
+                                       self._inputs),
         )

@@ -1,0 +1,177 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+Reaction wheels, an internal-momentum effector of the attitude model.
+
+Conventions
+-----------
+- Wheel ``i`` spins about the unit axis ``g_i`` (body axes, fixed in the body); its state is
+  its speed ``W_i`` *relative to the body* about ``+g_i`` (right-handed), rad/s.
+- The spacecraft inertia ``I`` given to the model is the whole spacecraft with the wheels
+  locked (their mass and all their inertia included): what a mass-properties report of the
+  assembled spacecraft lists, and independent of which wheels spin. Only the spin inertia
+  ``J_i`` turns relative to the body, so the rate equation has ``I - sum J_i g_i g_i^T``.
+- Momentum of the wheels relative to the body ``h = sum J_i W_i g_i`` (N m s, body axes); the
+  total ``H = I w + h``. Kinetic energy share ``sum J_i W_i (g_i·w + W_i / 2)``.
+- Torque on wheel ``i`` about ``g_i``: ``u_i = m_i + f_i`` (N m), the motor torque ``m_i`` (the
+  command ``c_i``, clipped to ``+-max_torque``, and zero when the wheel is at or beyond
+  ``max_speed`` and the command would speed it further) plus friction
+  ``f_i = -viscous W_i - coulomb sign(W_i)``. The body feels ``-u_i g_i``; the wheel's
+  relative acceleration is ``dW_i/dt = u_i / J_i - g_i·dw/dt``.
+- The command is held over a step (zero-order hold, ``Inputs.wheel_torques``); the speed limit
+  and the friction follow the stage's speeds. Coulomb friction switches sign where a wheel
+  crosses zero speed: a step across it loses the method's order there, and a wheel held at rest
+  by a motor torque below ``coulomb`` creeps around zero by ``coulomb dt / J`` instead of
+  sticking (no stiction model).
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ReactionWheel:
+    """
+    One wheel's parameters (validated and the axis normalised on construction).
+
+    Attributes
+    ----------
+    axis : tuple of 3 float
+        Spin direction ``g`` in body axes (normalised), dimensionless.
+    spin_inertia : float
+        ``J`` about the spin axis, kg m^2 (> 0).
+    max_torque : float
+        Motor torque limit, N m (> 0).
+    max_speed : float
+        Speed limit relative to the body, rad/s (> 0).
+    viscous_friction : float
+        ``viscous`` coefficient, N m s/rad (>= 0).
+    coulomb_friction : float
+        ``coulomb`` friction torque, N m (>= 0).
+
+    """
+
+    axis: tuple
+    spin_inertia: float
+    max_torque: float
+    max_speed: float
+    viscous_friction: float = 0.0
+    coulomb_friction: float = 0.0
+
+    def __post_init__(self):
+        """Check the values; store the unit axis as floats."""
+        axis = tuple(float(v) for v in self.axis)
+        norm = math.sqrt(sum(v * v for v in axis))
+        if len(axis) != 3 or not 0.0 < norm < math.inf:
+            raise ValueError('wheel axis must be 3 finite numbers, not all zero: %r'
+                             % (self.axis,))
+        object.__setattr__(self, 'axis', tuple(v / norm for v in axis))
+        for name in ('spin_inertia', 'max_torque', 'max_speed'):
+            value = float(getattr(self, name))
+            if not 0.0 < value < math.inf:
+                raise ValueError('wheel %s must be positive and finite, got %r' % (name, value))
+            object.__setattr__(self, name, value)
+        for name in ('viscous_friction', 'coulomb_friction'):
+            value = float(getattr(self, name))
+            if not 0.0 <= value < math.inf:
+                raise ValueError('wheel %s must be >= 0 and finite, got %r' % (name, value))
+            object.__setattr__(self, name, value)
+
+
+class ReactionWheels:
+    """
+    The wheel array as an effector: ``size`` speeds after the body rates, in wheel order.
+
+    Parameters
+    ----------
+    wheels : sequence of ReactionWheel
+
+    """
+
+    def __init__(self, wheels):
+        self.wheels = tuple(wheels)
+        if not self.wheels:
+            raise ValueError('a reaction wheel array needs at least one wheel')
+        self.size = len(self.wheels)
+        self.free_inertia = sum((wheel.spin_inertia * np.outer(wheel.axis, wheel.axis)
+                                 for wheel in self.wheels), np.zeros((3, 3)))
+        # One flat row per wheel: full unpacking in the loops below (a starred target would
+        # build a list per wheel per evaluation).
+        self._rows = tuple(
+            wheel.axis + (wheel.spin_inertia, 1.0 / wheel.spin_inertia, wheel.max_torque,
+                          wheel.max_speed, wheel.viscous_friction, wheel.coulomb_friction)
+            for wheel in self.wheels)
+
+    def applied_torques(self, speeds, commands):
+        """
+        Return the torque on each wheel ``u_i = m_i + f_i`` and where the speed limit cut it.
+
+        Parameters
+        ----------
+        speeds : sequence of float
+            ``W_i``, rad/s.
+        commands : sequence of float
+            Commanded motor torques ``c_i``, N m.
+
+        Returns
+        -------
+        torques : list of float
+            ``u_i``, N m, about ``g_i``.
+        speed_limited : list of bool
+            The motor torque was cut at the speed limit.
+        body_torque : tuple of 3 float
+            ``-sum u_i g_i``, N m, body axes: what the body feels.
+
+        """
+        torques, speed_limited = [], []
+        tx = ty = tz = 0.0
+        for (gx, gy, gz, _, _, limit, top, viscous, coulomb), speed, command in zip(
+                self._rows, speeds, commands):
+            motor = limit if command > limit else -limit if command < -limit else command
+            cut = motor * speed > 0.0 and (speed >= top or speed <= -top)
+            friction = -viscous * speed - (
+                coulomb if speed > 0.0 else -coulomb if speed < 0.0 else 0.0)
+            torque = friction if cut else motor + friction
+            torques.append(torque)
+            speed_limited.append(cut)
+            tx, ty, tz = tx - torque * gx, ty - torque * gy, tz - torque * gz
+        return torques, speed_limited, (tx, ty, tz)
+
+    def saturated(self, commands):
+        """Return, per wheel, whether ``|c_i| > max_torque``."""
+        return tuple(abs(command) > wheel.max_torque
+                     for wheel, command in zip(self.wheels, commands))
+
+    def momentum(self, speeds):
+        """Return ``h = sum J_i W_i g_i``, N m s, body axes (floats or numpy columns)."""
+        hx = hy = hz = 0.0
+        for (gx, gy, gz, spin, _, _, _, _, _), speed in zip(self._rows, speeds):
+            along = spin * speed
+            hx, hy, hz = hx + along * gx, hy + along * gy, hz + along * gz
+        return hx, hy, hz
+
+    def energy(self, w, speeds):
+        """Return the wheels' kinetic-energy share ``sum J_i W_i (g_i·w + W_i / 2)``, J."""
+        wx, wy, wz = w
+        energy = 0.0
+        for (gx, gy, gz, spin, _, _, _, _, _), speed in zip(self._rows, speeds):
+            energy = energy + spin * speed * (gx * wx + gy * wy + gz * wz + 0.5 * speed)
+        return energy
+
+    def exchange(self, t, speeds, inputs):
+        """Return the torque on the body ``-sum u_i g_i`` (N m) and the ``u_i``."""
+        torques, _, (tx, ty, tz) = self.applied_torques(speeds, inputs.wheel_torques)
+        return tx, ty, tz, torques
+
+    def rates(self, speeds, torques, ax, ay, az):
+        """Return ``dW_i/dt = u_i / J_i - g_i·dw/dt``, rad/s^2."""
+        rates = []
+        for (gx, gy, gz, _, inverse, _, _, _, _), torque in zip(self._rows, torques):
+            rates.append(torque * inverse - (gx * ax + gy * ay + gz * az))
+        return tuple(rates)
+
+    def __repr__(self):
+        """Return ``ReactionWheels((ReactionWheel(...), ...))``."""
+        return 'ReactionWheels(%r)' % (self.wheels,)
