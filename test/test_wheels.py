@@ -101,14 +101,13 @@ def test_friction_decays_a_free_wheel_as_the_closed_form_says():
 def test_a_wheel_at_its_speed_limit_gets_no_torque_that_would_speed_it_further():
     top = 30.0
     sim = simulator(Inertia.from_values((4.0, 7.0, 9.0)),
-                    [ReactionWheel((0.0, 0.0, 1.0), 0.05, 0.01, top)], step_ns=1_000_000,
-                    publish_rate=10.0)
+                    [ReactionWheel((0.0, 0.0, 1.0), 0.05, 0.01, top)], publish_rate=10.0)
     sim.set_wheel_torque_command((0.5,))  # 50 x the motor's limit
     samples = sim.advance(400 * 10**9)
     speeds = np.array([s.wheel_speeds[0] for s in samples])
     # Saturated at 0.01 N m it reaches the limit in ~150 s (the body takes part of it), then
     # holds there: at most one step's increment of 0.01 / J * dt above it.
-    assert speeds.max() <= top + 0.01 / 0.05 * 1e-3 * 1.01
+    assert speeds.max() <= top + 0.01 / 0.05 * 0.01 * 1.01
     # Spin-up takes I_z J top / (I_z - J) / 0.01 = 150 s.
     assert speeds[-1] >= top and speeds[1000] < top
     last = samples[-1]
