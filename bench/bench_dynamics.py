@@ -67,8 +67,8 @@ REFERENCE_RTOL = 2.3e-14  # scipy's floor is 100 eps
 OUR_STEPS = {
     'rk4': (0.001, 0.01, 0.02, 0.05),
     'cf4': (0.001, 0.01, 0.02, 0.05),
-    'rk8': (0.05, 0.1, 0.25, 0.5, 0.75, 1.0),
-    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5, 2.75, 3.0),
+    'rk8': (0.05, 0.1, 0.25, 0.5, 0.625, 1.0),
+    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5),
 }
 QUICK_STEPS = {'rk4': (0.01, 0.02), 'cf4': (0.01,), 'rk8': (0.5,), 'gbs14': (2.5,)}
 BASILISK_CONFIGS = [
@@ -438,15 +438,17 @@ def main(argv=None):
         return 0
     print('Basilisk %s (bsk from PyPI, %s)' % (version, SITE))
     problem, ours, basilisk = verdict_data[0]
-    ours_rk4 = [run for (name, dt), run in ours.items() if name == 'rk4' and dt == 0.01]
-    theirs_rk4 = [r for r in basilisk if r['integrator'] == 'rk4' and r['dt'] == 0.01]
+    # A step costs the same at any dt: the least over every RK4 run of problem 1 on each side
+    # (the machine is shared; the minimum is the least disturbed measurement).
+    ours_rk4 = [run['wall'] / run['steps'] * 1e6 for (name, _), run in ours.items()
+                if name == 'rk4']
+    theirs_rk4 = [r['wall'] / r['steps'] * 1e6 for r in basilisk if r['integrator'] == 'rk4']
     if ours_rk4 and theirs_rk4:
-        mine = ours_rk4[0]['wall'] / ours_rk4[0]['steps'] * 1e6
-        theirs = theirs_rk4[0]['wall'] / theirs_rk4[0]['steps'] * 1e6
-        print('- RK4 cost per step (problem 1, dt = 0.01 s, loop with sampling): ours %.2f µs, '
-              'Basilisk %.2f µs -> %s (target: ours <= %.1f x Basilisk; ours is %.2f x)'
-              % (mine, theirs, 'PASS' if mine <= STEP_TARGET * theirs else 'FAIL', STEP_TARGET,
-                 mine / theirs))
+        mine, theirs = min(ours_rk4), min(theirs_rk4)
+        print('- RK4 cost per step (problem 1, least over the dt of the table, loop with '
+              'sampling): ours %.2f µs, Basilisk %.2f µs -> %s (target: ours <= %.1f x '
+              'Basilisk; ours is %.2f x)' % (mine, theirs, 'PASS' if mine <= STEP_TARGET * theirs
+                                             else 'FAIL', STEP_TARGET, mine / theirs))
     for index, (problem, ours, basilisk) in verdict_data.items():
         mine = best_within(problem, [('%s dt=%g' % key, run) for key, run in ours.items()])
         theirs = best_within(problem, [

@@ -24,9 +24,10 @@ Frames and conventions
 
 import math
 
-from attitude_sim.core.rotations import (euler_to_quaternion, quaternion_multiply,
-                                         quaternion_relative, quaternion_rotate_vector,
+from attitude_sim.core.rotations import (euler_to_quaternion, quaternion_rotate_vector,
                                          rotation_matrix_to_quaternion)
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.quaternion import multiply_kernel
 import numpy as np
 
 #: Earth's gravitational parameter (IERS / WGS 84), m^3/s^2.
@@ -106,7 +107,8 @@ class CircularOrbit:
         node = euler_to_quaternion((self.raan, self.inclination, 0.0), '313')
         self._p, self._q, self.normal = (tuple(quaternion_rotate_vector(node, axis).tolist())
                                          for axis in np.eye(3))
-        self._lvlh_in_orbit = rotation_matrix_to_quaternion(_LVLH_IN_ORBIT_FRAME)
+        self._node = tuple(node.tolist())
+        self._lvlh_in_orbit = tuple(rotation_matrix_to_quaternion(_LVLH_IN_ORBIT_FRAME).tolist())
         self._cached_time = None
         self._cached_angle = (1.0, 0.0)
 
@@ -149,13 +151,16 @@ class CircularOrbit:
 
     def lvlh_quaternion(self, t):
         """Return the LVLH frame's orientation in ECI, ``(x, y, z, w)``."""
-        orbit_frame = euler_to_quaternion(
-            (self.raan, self.inclination, self.argument_of_latitude_at(t)), '313')
-        return tuple(quaternion_multiply(orbit_frame, self._lvlh_in_orbit).tolist())
+        # The 3-1-3 rotation (Omega, i, u) is the node's (Omega, i, 0) then u about the new z.
+        half = 0.5 * self.argument_of_latitude_at(t)
+        orbit_frame = multiply_kernel(MATH, *self._node, 0.0, 0.0, math.sin(half),
+                                      math.cos(half))
+        return multiply_kernel(MATH, *orbit_frame, *self._lvlh_in_orbit)
 
     def attitude_in_lvlh(self, q, t):
-        """Return the body's orientation relative to LVLH, ``conj(q_LVLH) ⊗ q``, unit."""
-        return tuple(quaternion_relative(self.lvlh_quaternion(t), q).tolist())
+        """Return the body's orientation relative to LVLH, ``conj(q_LVLH) ⊗ q`` (q unit)."""
+        x, y, z, w = self.lvlh_quaternion(t)
+        return multiply_kernel(MATH, -x, -y, -z, w, *q)
 
     def __repr__(self):
         """Return ``CircularOrbit(radius, inclination, raan, argument_of_latitude, mu)``."""

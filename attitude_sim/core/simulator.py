@@ -314,7 +314,7 @@ class AttitudeSimulator:
 
     @property
     def state(self):
-        """``(qx, qy, qz, qw, wx, wy, wz)`` as plain floats."""
+        """``(qx, qy, qz, qw, wx, wy, wz)`` then the wheel speeds (rad/s), as plain floats."""
         return self._state
 
     @property
