@@ -34,7 +34,6 @@ compilation) is excluded and reported separately where it matters.
 """
 
 import argparse
-import json
 import math
 import os
 from pathlib import Path
@@ -47,12 +46,12 @@ from attitude_sim.core.dynamics import AttitudeModel, Inertia, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations import quaternion_angle_between, quaternion_to_rotation_matrix
 from attitude_sim.core.torques import InertialTorque
-from bench.common import microseconds_per_call, print_table
+from bench.common import (BASILISK_SITE as SITE, microseconds_per_call, print_table,
+                          run_basilisk_script)
 import numpy as np
 from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
-SITE = ROOT / 'bench' / '.site'
 REQUIREMENTS = ROOT / 'bench' / 'requirements-bench.txt'
 BASILISK_SCRIPT = ROOT / 'bench' / 'basilisk_baseline.py'
 
@@ -68,8 +67,8 @@ REFERENCE_RTOL = 2.3e-14  # scipy's floor is 100 eps
 OUR_STEPS = {
     'rk4': (0.001, 0.01, 0.02, 0.05),
     'cf4': (0.001, 0.01, 0.02, 0.05),
-    'rk8': (0.05, 0.1, 0.25, 0.5, 0.75, 1.0),
-    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5, 2.75, 3.0),
+    'rk8': (0.05, 0.1, 0.25, 0.5, 0.625, 1.0),
+    'gbs14': (0.25, 0.5, 1.0, 2.0, 2.5),
 }
 QUICK_STEPS = {'rk4': (0.01, 0.02), 'cf4': (0.01,), 'rk8': (0.5,), 'gbs14': (2.5,)}
 BASILISK_CONFIGS = [
@@ -253,12 +252,7 @@ def run_basilisk(problem, configs, repeats):
                      'abs_tol': None if tol is None else tol * 1e-2}
                     for i, dt, tol in configs],
     }
-    environment = dict(os.environ, PYTHONPATH=str(SITE))
-    result = subprocess.run([sys.executable, str(BASILISK_SCRIPT)], input=json.dumps(job),
-                            capture_output=True, text=True, env=environment, timeout=1800)
-    if result.returncode:
-        raise RuntimeError(' '.join(result.stderr.strip().splitlines()[-3:]))
-    output = json.loads(result.stdout.strip().splitlines()[-1])
+    output = run_basilisk_script(BASILISK_SCRIPT.name, job)
     for record in output['results']:
         times = np.array(record['times'])
         if times.size != problem.times.size or np.max(np.abs(times - problem.times)) > 1e-6:
@@ -444,15 +438,17 @@ def main(argv=None):
         return 0
     print('Basilisk %s (bsk from PyPI, %s)' % (version, SITE))
     problem, ours, basilisk = verdict_data[0]
-    ours_rk4 = [run for (name, dt), run in ours.items() if name == 'rk4' and dt == 0.01]
-    theirs_rk4 = [r for r in basilisk if r['integrator'] == 'rk4' and r['dt'] == 0.01]
+    # A step costs the same at any dt: the least over every RK4 run of problem 1 on each side
+    # (the machine is shared; the minimum is the least disturbed measurement).
+    ours_rk4 = [run['wall'] / run['steps'] * 1e6 for (name, _), run in ours.items()
+                if name == 'rk4']
+    theirs_rk4 = [r['wall'] / r['steps'] * 1e6 for r in basilisk if r['integrator'] == 'rk4']
     if ours_rk4 and theirs_rk4:
-        mine = ours_rk4[0]['wall'] / ours_rk4[0]['steps'] * 1e6
-        theirs = theirs_rk4[0]['wall'] / theirs_rk4[0]['steps'] * 1e6
-        print('- RK4 cost per step (problem 1, dt = 0.01 s, loop with sampling): ours %.2f µs, '
-              'Basilisk %.2f µs -> %s (target: ours <= %.1f x Basilisk; ours is %.2f x)'
-              % (mine, theirs, 'PASS' if mine <= STEP_TARGET * theirs else 'FAIL', STEP_TARGET,
-                 mine / theirs))
+        mine, theirs = min(ours_rk4), min(theirs_rk4)
+        print('- RK4 cost per step (problem 1, least over the dt of the table, loop with '
+              'sampling): ours %.2f µs, Basilisk %.2f µs -> %s (target: ours <= %.1f x '
+              'Basilisk; ours is %.2f x)' % (mine, theirs, 'PASS' if mine <= STEP_TARGET * theirs
+                                             else 'FAIL', STEP_TARGET, mine / theirs))
     for index, (problem, ours, basilisk) in verdict_data.items():
         mine = best_within(problem, [('%s dt=%g' % key, run) for key, run in ours.items()])
         theirs = best_within(problem, [
