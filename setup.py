@@ -17,6 +17,8 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', glob('config/*.yaml')),
         ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
+        # RViz2, Foxglove and PlotJuggler layouts of the plant's topics.
+        ('share/' + PACKAGE + '/layouts', glob('layouts/*')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -7,8 +7,11 @@ Runs the installed ``attitude_node`` as a subprocess (as ``ros2 run`` would) and
 from a separate process with rclpy:
 
 * as fast as possible (``real_time_factor: 0``, ``/clock``), 1 kHz integration, 100 Hz
-  publishing of every topic: achieved real-time factor, against the pure simulator (the same
-  stepping with no ROS) as the baseline in the same run;
+  publishing: achieved real-time factor with every output (Odometry, Pose and the markers at
+  their own 5 Hz included) and with only the state outputs (``outputs`` set to quaternion,
+  euler, body_rates, imu, angular_momentum), side by side, against the pure simulator (the
+  same stepping with no ROS) as the baseline in the same run; the machine's load average is
+  printed with them;
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
   wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
@@ -26,6 +29,7 @@ import time
 from ament_index_python.packages import get_package_prefix
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, STATE_OUTPUTS
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -37,7 +41,8 @@ INERTIA = [4.0, 7.0, 9.0]
 COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
           '-p', 'publish_rate:=100.0', '-p', 'integrator:=rk4']
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-TARGETS = {'rtf': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0, 'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0}
+TARGETS = {'rtf': 45.0, 'rtf_state': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0,
+           'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0}
 
 
 def start_node(*parameters):
@@ -101,9 +106,14 @@ def pure_simulator_rtf(seconds=2.0):
     return seconds / (time.perf_counter() - start)
 
 
-def as_fast_as_possible(context, seconds):
+def outputs_argument(outputs):
+    """Return the ``-p outputs:=[...]`` override selecting ``outputs``."""
+    return ['-p', f'outputs:=[{", ".join(outputs)}]']
+
+
+def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES):
     node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
-                      '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]')
+                      '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]', *outputs_argument(outputs))
     probe = Probe(context)
     try:
         probe.wait_for_samples()
@@ -200,15 +210,25 @@ def main(argv=None):
     rclpy.init(context=context)
     try:
         baseline = pure_simulator_rtf()
+        # Alternated, so that a change of the machine's load hits both alike.
+        load = os.getloadavg()[0]
         rtf, gaps, count = as_fast_as_possible(context, args.fast_seconds)
+        rtf_state, _, _ = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
+        rtf_second, _, _ = as_fast_as_possible(context, args.fast_seconds)
+        load = max(load, os.getloadavg()[0])
         rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
     print_table(['measure', 'value', 'target', 'verdict'], [
         ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
          '-', '-'],
-        ['attitude_node as fast as possible, 1 kHz / 100 Hz, all topics: real-time factor',
-         f'{rtf:.0f}', f'>= {TARGETS["rtf"]:.0f}', verdict(rtf >= TARGETS['rtf'])],
+        ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output: real-time factor '
+         '(two runs, around the next)', f'{rtf:.0f}, {rtf_second:.0f}', f'>= {TARGETS["rtf"]:.0f}',
+         verdict(min(rtf, rtf_second) >= TARGETS['rtf'])],
+        ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
+         f'{rtf_state:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
+         verdict(rtf_state >= TARGETS['rtf_state'])],
+        ['  load average (1 min) of the machine during these runs', f'{load:.2f}', '-', '-'],
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
         ['  samples received by the Python probe / gaps in them', f'{count} / {gaps}', '-',
          '-'],

@@ -91,7 +91,7 @@ make_venv() {
 # Everything colcon installs from; a change in any of them means a rebuild.
 package_sources_hash() {
   local path existing=()
-  for path in attitude_sim config launch resource package.xml setup.py setup.cfg; do
+  for path in attitude_sim config launch layouts resource package.xml setup.py setup.cfg; do
     [ -e "$path" ] && existing+=("$path")
   done
   find "${existing[@]}" -type f -not -path '*/__pycache__/*' -not -name '*.pyc' |

@@ -40,10 +40,10 @@ def plant(context, **parameters):
         Parameter(name, value=value) for name, value in settings.items()])
 
 
-def rig(context, executor, **parameters):
+def rig(context, executor, topics=TOPICS, **parameters):
     node = plant(context, **parameters)
     probe = rclpy_node(context)
-    collector = Collector(probe, TOPICS)
+    collector = Collector(probe, topics)
     executor.add_node(node)
     executor.add_node(probe)
     return node, probe, collector

@@ -28,7 +28,8 @@ RUN_LIMIT_S = 240.0  # the demo's own wall limit is 50 s; this only catches a ha
 TARGET_DEG = (30.0, -20.0, 60.0)  # the demo's default (roll, pitch, yaw)
 PERIOD_NS = 20_000_000  # the configuration's 50 Hz
 SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                 '/attitude/imu', '/attitude/angular_momentum', '/clock')
+                 '/attitude/imu', '/attitude/angular_momentum', '/attitude/odometry',
+                 '/attitude/pose', '/clock')
 # What the plant and the controller publish; with the converter's outputs, all deterministic.
 DETERMINISTIC_TOPICS = (*SAMPLE_TOPICS, '/torque', '/slew/error',
                         '/attitude_converter/euler_out', '/attitude_converter/axis_angle_out')
@@ -89,6 +90,13 @@ def test_demo_bag_holds_every_sample_answered_without_a_gap(demos):
         # (and the converter) answered each one, with its stamp.
         assert [stamp_of(m) for _, m in messages[topic]] == \
             [k * PERIOD_NS for k in range(n)], topic
+    # The markers at their own 5 Hz of simulation time, each the state of one sample.
+    markers = [{stamp_of(m) for m in message.markers} for _, message in
+               messages['/attitude/markers']]
+    assert all(len(stamps) == 1 for stamps in markers)
+    marker_stamps = [stamps.pop() for stamps in markers]
+    assert len(marker_stamps) > 5 * 30
+    assert marker_stamps == [k * 200_000_000 for k in range(len(marker_stamps))]
     # The plant's state status once per simulated second (its pace status is on wall time).
     assert [stamp_of(m) for _, m in messages['/diagnostics'] if statuses([m], 'attitude plant')] \
         == [k * 1_000_000_000 for k in range(math.floor(last_s) + 1)]
@@ -151,8 +159,8 @@ def test_launch_file_is_valid_python_with_the_documented_arguments():
     assert 'generate_launch_description' in functions
     executables = {keyword.value.value for node in ast.walk(tree) if isinstance(node, ast.Call)
                    for keyword in node.keywords if keyword.arg == 'executable'}
-    assert executables == {'attitude_node', 'conversion_node', 'slew_controller'}
-    assert {'namespace', 'use_controller', 'params_file'} <= _launch_arguments(tree)
+    assert executables == {'attitude_node', 'conversion_node', 'slew_controller', 'rviz2'}
+    assert {'namespace', 'use_controller', 'params_file', 'rviz'} <= _launch_arguments(tree)
     compile(tree, str(LAUNCH_FILE), 'exec')
     # Where ROS 2 launch is installed, also load it the way `ros2 launch` does.
     if importlib.util.find_spec('launch_ros') is not None:

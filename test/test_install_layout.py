@@ -34,7 +34,7 @@ def test_every_console_script_is_an_executable_in_lib_attitude_sim():
         assert os.access(exe, os.X_OK), f'{exe} is not executable'
 
 
-def test_ament_index_marker_package_xml_and_config_are_installed():
+def test_ament_index_marker_package_xml_config_and_layouts_are_installed():
     share = INSTALL / 'share'
     assert (share / 'ament_index' / 'resource_index' / 'packages' / 'attitude_sim').is_file()
     assert (share / 'attitude_sim' / 'package.xml').read_bytes() == \
@@ -43,6 +43,11 @@ def test_ament_index_marker_package_xml_and_config_are_installed():
         assert (share / 'attitude_sim' / 'config' / source.name).read_bytes() == \
             source.read_bytes()
     assert list((ROOT / 'config').glob('*.yaml')), 'config/ has no parameter file'
+    layouts = list((ROOT / 'layouts').iterdir())
+    assert {p.suffix for p in layouts} == {'.rviz', '.json', '.xml'}
+    for source in layouts:
+        assert (share / 'attitude_sim' / 'layouts' / source.name).read_bytes() == \
+            source.read_bytes(), source.name
 
 
 def test_ament_index_resolves_to_this_install():

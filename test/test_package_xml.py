@@ -6,13 +6,15 @@ import ast
 import sys
 import xml.etree.ElementTree as ElementTree
 
+from attitude_sim.nodes.plant_topics import PLANT_TOPICS
 from ros_harness import ROOT
 
 # Python distributions under their rosdep keys; ROS packages are their own keys.
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy',
                'matplotlib': 'python3-matplotlib', 'rosbags': 'python3-rosbags-pip'}
-# Imported only where available, with a stated fallback (e.g. TF when tf2_msgs exists).
-OPTIONAL = set()
+# Imported only where available, with a stated fallback: tf2_msgs (TF is off without it, as with
+# the PyPI ROS 2 wheels; attitude/odometry and attitude/pose carry the same pose).
+OPTIONAL = {'tf2_msgs'}
 
 
 def imported_packages():
@@ -23,6 +25,8 @@ def imported_packages():
                 names.update(alias.name.split('.')[0] for alias in node.names)
             elif isinstance(node, ast.ImportFrom) and node.level == 0:
                 names.add(node.module.split('.')[0])
+    # The plant imports its message types by the names in its topic table.
+    names.update(topic.type_name.split('/')[0] for topic in PLANT_TOPICS)
     return {name for name in names
             if name not in sys.stdlib_module_names and name != 'attitude_sim'}
 

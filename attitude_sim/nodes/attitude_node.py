@@ -28,7 +28,8 @@ from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECON
 from attitude_sim.nodes.messages import all_finite, nanoseconds_from_stamp, vector3_values
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters
-from attitude_sim.nodes.plant_outputs import DiagnosticsOutput, SampleOutputs, STATE_QOS
+from attitude_sim.nodes.plant_outputs import (DiagnosticsOutput, OUTPUT_PARAMETERS,
+                                              SampleOutputs, STATE_QOS)
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
 from geometry_msgs.msg import Vector3Stamped
@@ -63,8 +64,8 @@ class AttitudeNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('attitude_dynamics', **kwargs)
-        self._settings = DeclaredParameters(self, PLANT_PARAMETERS, check_combination,
-                                            self._apply_parameters)
+        self._settings = DeclaredParameters(self, PLANT_PARAMETERS + OUTPUT_PARAMETERS,
+                                            check_combination, self._apply_parameters)
         values = self._settings.values
         config, warnings = build_config(values)
         for warning in warnings:
@@ -86,8 +87,7 @@ class AttitudeNode(Node):
         self._torque_order = SendingOrder()  # by DDS source timestamps
         self._next_diagnostics_ns = 0
 
-        self._outputs = SampleOutputs(self, self._inertial_frame, self._body_frame,
-                                      values['publish_clock'])
+        self._outputs = SampleOutputs(self, values, config.inertia)
         self._diagnostics = DiagnosticsOutput(self)
         self._reported_timeouts = 0
         self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)

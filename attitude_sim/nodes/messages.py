@@ -2,11 +2,18 @@
 # SPDX-License-Identifier: Apache-2.0
 """Small translations between ROS messages and plain Python values, shared by the nodes."""
 
+import importlib
 import math
 
 from builtin_interfaces.msg import Time
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
+
+
+def message_class(type_name):
+    """Import the rclpy message class named ``pkg/msg/Name``."""
+    package, kind, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
 def stamp_from_nanoseconds(nanoseconds, stamp=None):

@@ -1,28 +1,61 @@
 # Copyright 2026 The attitude_sim authors
 # SPDX-License-Identifier: Apache-2.0
 """
-attitude_node's outputs: the per-sample state topics, ``/clock`` and ``/diagnostics``.
+attitude_node's outputs: the per-sample topics, ``/clock`` and ``/diagnostics``.
 
-Every message of one sample carries the same stamp, the sample's simulation time. One message
-object per topic is refilled for every sample: ``publish()`` serialises it at once, and building
-fresh messages would cost more than the rest of a sample.
+Which topics exist is the ``outputs`` parameter (names from the table in
+:mod:`attitude_sim.nodes.plant_topics`, which also gives every topic's name and type); the
+visual ones (Odometry, Pose, markers, TF) are filled by :mod:`attitude_sim.nodes.visualization`.
+Every message of one sample carries the same stamp, the sample's simulation time: all headers
+share one ``Time`` object, refilled per sample. One message object per topic is refilled for
+every sample: ``publish()`` serialises it at once, and building fresh messages would cost more
+than the rest of a sample.
 """
 
-from attitude_sim.nodes.messages import set_quaternion, set_vector3, stamp_from_nanoseconds
+from attitude_sim.core.scene import body_pose, Decimator
+from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vector3,
+                                         stamp_from_nanoseconds)
+from attitude_sim.nodes.parameters import ParameterSpec, Range
+from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, row_of, TF_AVAILABLE, topic_of
+from attitude_sim.nodes.visualization import mount_transforms, PoseMessages, SceneMarkers
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rclpy.event_handler import PublisherEventCallbacks
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+try:
+    from tf2_msgs.msg import TFMessage
+except ImportError:  # not in the PyPI ROS 2 wheels: TF is off there (said once at start-up)
+    TFMessage = None
 
 # Reliable, volatile, keep-last 10: what `ros2 bag record`, RViz and PlotJuggler ask by default.
 STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Only the newest time matters; reliable publishers also serve best-effort /clock readers.
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+# As tf2_ros's TransformBroadcaster and StaticTransformBroadcaster.
+TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+TF_STATIC_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # Diagnostic levels by name, for the statuses the node composes.
 LEVELS = {'OK': DiagnosticStatus.OK, 'WARN': DiagnosticStatus.WARN,
           'ERROR': DiagnosticStatus.ERROR}
+
+#: The parameters of the outputs (part of attitude_node's table, see ``plant_parameters``).
+OUTPUT_PARAMETERS = (
+    ParameterSpec('outputs', 'strings', list(OUTPUT_NAMES),
+                  'Outputs to publish (default: all): ' + ', '.join(OUTPUT_NAMES) + '. '
+                  '/diagnostics is always published, /clock with publish_clock.',
+                  choices=OUTPUT_NAMES),
+    ParameterSpec('markers_rate', 'double', 5.0,
+                  'attitude/markers updates per second of simulation time, Hz (at most one per '
+                  'sample).', bounds=Range(0.001, 10000.0)),
+    ParameterSpec('marker_mass', 'double', 12.0,
+                  'Nominal mass that sizes the body box of attitude/markers, kg: the uniform box '
+                  'of this mass with the principal moments of inertia.', bounds=Range(1e-6, 1e9)),
+    ParameterSpec('markers_momentum_scale', 'double', 0.0,
+                  'Length of the angular-momentum arrow of attitude/markers per N m s, m; 0 = '
+                  'direction only, 1.5 times the body axes long.', bounds=Range(0.0, 1e9)),
+)
 
 
 def create_output_publisher(node, message_type, topic, qos=STATE_QOS):
@@ -33,57 +66,138 @@ def create_output_publisher(node, message_type, topic, qos=STATE_QOS):
         event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
 
 
+def table_publisher(node, row, qos=STATE_QOS):
+    """Return the publisher of a :class:`~attitude_sim.nodes.plant_topics.PlantTopic` row."""
+    return create_output_publisher(node, message_class(row.type_name), row.topic, qos)
+
+
 class SampleOutputs:
     """
-    The state topics of every sample, and ``/clock`` when the plant publishes it.
+    The topics of every sample that ``outputs`` selects, and ``/clock`` when published.
 
     ``attitude/euler`` holds the 3-2-1 angles reversed from the Python API's digit order:
     ``x`` = roll, ``y`` = pitch, ``z`` = yaw.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The plant; logs once whether TF is on.
+    values : dict
+        The plant's parameter values: ``outputs``, ``inertial_frame_id``, ``body_frame_id``,
+        ``publish_clock``, ``markers_rate``, ``marker_mass``, ``markers_momentum_scale``.
+    inertia : attitude_sim.core.dynamics.Inertia
+        Sizes the body's box in ``attitude/markers``.
+    arrow_sets : sequence of attitude_sim.nodes.visualization.ArrowSet
+        Further arrows for ``attitude/markers`` (reaction-wheel, magnetorquer axes).
+    mounts : sequence of (frame_id, translation, rotation)
+        Frames fixed in the body (sensors) for ``/tf_static``, see
+        :func:`~attitude_sim.nodes.visualization.mount_transforms`.
+
     """
 
-    def __init__(self, node, inertial_frame, body_frame, publish_clock):
-        self._quaternion = QuaternionStamped()
-        self._euler = Vector3Stamped()
-        self._rates = Vector3Stamped()
-        self._momentum = Vector3Stamped()
-        self._imu = Imu()
-        self._imu.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration data
-        for message, frame in ((self._quaternion, inertial_frame), (self._euler, inertial_frame),
-                               (self._rates, body_frame), (self._momentum, inertial_frame),
-                               (self._imu, body_frame)):
-            message.header.frame_id = frame
-        self._pub_quaternion = create_output_publisher(node, QuaternionStamped,
-                                                       'attitude/quaternion')
-        self._pub_euler = create_output_publisher(node, Vector3Stamped, 'attitude/euler')
-        self._pub_rates = create_output_publisher(node, Vector3Stamped, 'attitude/body_rates')
-        self._pub_imu = create_output_publisher(node, Imu, 'attitude/imu')
-        self._pub_momentum = create_output_publisher(node, Vector3Stamped,
-                                                     'attitude/angular_momentum')
-        self._clock = Clock()
-        self._pub_clock = (create_output_publisher(node, Clock, '/clock', CLOCK_QOS)
-                           if publish_clock else None)
+    def __init__(self, node, values, inertia, arrow_sets=(), mounts=()):
+        selected = set(values['outputs'])
+        inertial, body = values['inertial_frame_id'], values['body_frame_id']
+        frames = {'inertial': inertial, 'body': body}
+        self._stamp = Time()  # every header's stamp: one object, refilled per sample
+        self._writers = []  # (message, publisher, fill(message, sample) or None)
+
+        def add(output, fill):
+            row = topic_of(output)
+            message = message_class(row.type_name)()
+            message.header.stamp = self._stamp
+            message.header.frame_id = frames[row.frame]
+            self._writers.append((message, table_publisher(node, row), fill))
+            return message
+
+        if 'quaternion' in selected:
+            add('quaternion', _fill_quaternion)
+        if 'euler' in selected:
+            add('euler', _fill_euler)
+        if 'body_rates' in selected:
+            add('body_rates', _fill_rates)
+        if 'imu' in selected:
+            imu = add('imu', _fill_imu)
+            imu.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration data
+        if 'angular_momentum' in selected:
+            add('angular_momentum', _fill_momentum)
+
+        self._poses = None
+        if selected & {'odometry', 'pose', 'tf'}:
+            self._poses = PoseMessages(self._stamp, inertial, body)
+            for output in ('odometry', 'pose'):
+                if output in selected:
+                    self._writers.append((getattr(self._poses, output),
+                                          table_publisher(node, topic_of(output)), None))
+        self._static = None
+        if 'tf' not in selected:
+            node.get_logger().info("TF off: 'tf' is not in outputs")
+        elif not TF_AVAILABLE:
+            node.get_logger().info(
+                'TF off: tf2_msgs cannot be imported here (the PyPI ROS 2 wheels lack it); '
+                'attitude/odometry and attitude/pose carry the same pose')
+        else:
+            tf = TFMessage(transforms=[self._poses.transform])
+            self._writers.append((tf, table_publisher(node, row_of('/tf'), TF_QOS), None))
+            if mounts:
+                self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
+                self._pub_static = table_publisher(node, row_of('/tf_static'), TF_STATIC_QOS)
+            node.get_logger().info(f'TF on: {inertial} -> {body} on /tf')
+
+        self._markers = self._marker_schedule = None
+        if 'markers' in selected:
+            self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
+                                         values['markers_momentum_scale'], arrow_sets)
+            self._pub_markers = table_publisher(node, topic_of('markers'))
+            self._marker_schedule = Decimator(values['markers_rate'])
+
+        clock = row_of('/clock')
+        self._clock = message_class(clock.type_name)()
+        self._pub_clock = (table_publisher(node, clock, CLOCK_QOS)
+                           if values['publish_clock'] else None)
 
     def publish(self, sample):
-        """Publish one sample on every state topic (``/clock`` first: the time it belongs to)."""
+        """Publish one sample on every selected topic (``/clock`` first: its time)."""
         if self._pub_clock is not None:
             stamp_from_nanoseconds(sample.time_ns, self._clock.clock)
             self._pub_clock.publish(self._clock)
-        stamp = stamp_from_nanoseconds(sample.time_ns, self._quaternion.header.stamp)
-        set_quaternion(self._quaternion.quaternion, sample.quaternion)
-        self._pub_quaternion.publish(self._quaternion)
-        euler = sample.euler  # (yaw, pitch, roll): the topic's x, y, z is the reverse
-        for message, publisher, values in (
-                (self._euler, self._pub_euler, (euler.roll, euler.pitch, euler.yaw)),
-                (self._rates, self._pub_rates, sample.body_rates),
-                (self._momentum, self._pub_momentum, sample.angular_momentum)):
-            message.header.stamp = stamp
-            set_vector3(message.vector, values)
+        stamp_from_nanoseconds(sample.time_ns, self._stamp)
+        pose = None
+        if self._poses is not None:
+            pose = body_pose(sample)
+            self._poses.fill(pose)
+        for message, publisher, fill in self._writers:
+            if fill is not None:
+                fill(message, sample)
             publisher.publish(message)
-        imu = self._imu
-        imu.header.stamp = stamp
-        set_quaternion(imu.orientation, sample.quaternion)
-        set_vector3(imu.angular_velocity, sample.body_rates)
-        self._pub_imu.publish(imu)
+        if self._static is not None:
+            self._pub_static.publish(self._static)  # once, with the first sample
+            self._static = None
+        if self._markers is not None and self._marker_schedule.due(sample.time_ns):
+            self._pub_markers.publish(self._markers.fill(
+                pose or body_pose(sample), sample.angular_momentum))
+
+
+def _fill_quaternion(message, sample):
+    set_quaternion(message.quaternion, sample.quaternion)
+
+
+def _fill_euler(message, sample):
+    euler = sample.euler  # (yaw, pitch, roll): the topic's x, y, z is the reverse
+    set_vector3(message.vector, (euler.roll, euler.pitch, euler.yaw))
+
+
+def _fill_rates(message, sample):
+    set_vector3(message.vector, sample.body_rates)
+
+
+def _fill_momentum(message, sample):
+    set_vector3(message.vector, sample.angular_momentum)
+
+
+def _fill_imu(message, sample):
+    set_quaternion(message.orientation, sample.quaternion)
+    set_vector3(message.angular_velocity, sample.body_rates)
 
 
 class DiagnosticsOutput:
@@ -97,7 +211,7 @@ class DiagnosticsOutput:
     """
 
     def __init__(self, node):
-        self._publisher = create_output_publisher(node, DiagnosticArray, '/diagnostics')
+        self._publisher = table_publisher(node, row_of('/diagnostics'))
         self._hardware_id = node.get_fully_qualified_name()
 
     def publish(self, status_name, time_ns, level, message, values):

@@ -80,10 +80,12 @@ STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
 STOP_TIMEOUT_S = 5.0
 PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
+                '/attitude/imu', '/attitude/angular_momentum', '/attitude/odometry',
+                '/attitude/pose', '/attitude/markers', '/diagnostics', '/clock')
 #: Topics that carry one message per sample: a stretch is complete when each has its last one.
 PER_SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                     '/attitude/imu', '/attitude/angular_momentum', '/clock', '/torque',
+                     '/attitude/imu', '/attitude/angular_momentum', '/attitude/odometry',
+                     '/attitude/pose', '/clock', '/torque',
                      '/slew/error')
 
 

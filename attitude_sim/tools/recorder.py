@@ -10,7 +10,8 @@ version 9, as ROS 2 Jazzy writes; ``mcap`` storage by default, ``sqlite3`` on re
 standard ``metadata.yaml``, readable by ``ros2 bag info``/``play``, Foxglove and ``rosbags``.
 
 - Topics: by default every topic of the attitude_sim graph (:data:`DEFAULT_TOPICS`: the plant's
-  outputs, ``torque``, ``slew/error``, the converter's outputs, ``/diagnostics``, ``/clock``).
+  outputs from :mod:`attitude_sim.nodes.plant_topics`, ``torque``, ``slew/error``, the
+  converter's outputs).
   Relative names resolve in the recorder node's namespace, as for any node: run it with
   ``--ros-args -r __ns:=/sat1`` to record the plant in ``/sat1``. These topics are subscribed at
   start-up, before their publishers exist, so nothing a plant publishes later is missed; other
@@ -30,11 +31,12 @@ As a library: ``BagRecorder(node, path)`` records on an existing node's executor
 
 import argparse
 from datetime import datetime
-import importlib
 from pathlib import Path
 import sys
 import time
 
+from attitude_sim.nodes.messages import message_class
+from attitude_sim.nodes.plant_topics import published_topics
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
@@ -47,21 +49,17 @@ from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, Q
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 
-#: Topics recorded by default and their types (relative names: in the recorder's namespace).
+#: Topics recorded by default and their types (relative names: in the recorder's namespace):
+#: everything the plant publishes here (its table; TF where ``tf2_msgs`` exists), the
+#: controller's and the converter's outputs.
 DEFAULT_TOPICS = {
-    'attitude/quaternion': 'geometry_msgs/msg/QuaternionStamped',
-    'attitude/euler': 'geometry_msgs/msg/Vector3Stamped',
-    'attitude/body_rates': 'geometry_msgs/msg/Vector3Stamped',
-    'attitude/imu': 'sensor_msgs/msg/Imu',
-    'attitude/angular_momentum': 'geometry_msgs/msg/Vector3Stamped',
+    **published_topics(),
     'torque': 'geometry_msgs/msg/Vector3Stamped',
     'slew/error': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/euler_out': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/axis_angle_out': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/quaternion_out': 'geometry_msgs/msg/QuaternionStamped',
     'attitude_converter/euler_rates_out': 'geometry_msgs/msg/Vector3Stamped',
-    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-    '/clock': 'rosgraph_msgs/msg/Clock',
 }
 #: Reader history per topic: a plant running as fast as possible publishes bursts of thousands
 #: of samples per second, which DDS queues here while Python writes the bag.
@@ -69,12 +67,6 @@ RECORD_DEPTH = 5000
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 #: How often topics not yet in the graph are looked for, s (wall time).
 DISCOVERY_PERIOD_S = 0.2
-
-
-def message_class(type_name):
-    """Import the rclpy message class named ``pkg/msg/Name``."""
-    package, kind, name = type_name.split('/')
-    return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
 def offered_qos(endpoint_infos):
