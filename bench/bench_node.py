@@ -118,15 +118,22 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES):
     try:
         probe.wait_for_samples()
         _, first_wall, first_stamp, _ = probe.rates[-1]
+        first_cpu = cpu_seconds(node.pid)
         probe.spin(seconds)
         _, last_wall, last_stamp, _ = probe.rates[-1]
+        last_cpu = cpu_seconds(node.pid)
         stamps = [s for _, _, s, _ in probe.rates]
     finally:
         node.terminate()
         node.wait(10)
         probe.node.destroy_node()
     gaps = int(np.count_nonzero(np.diff(stamps) != 10_000_000))
-    return (last_stamp - first_stamp) / (last_wall - first_wall), gaps, len(stamps)
+    simulated_s = (last_stamp - first_stamp) * 1e-9
+    # Per CPU second of the node: what it reaches with a core of its own (a loaded machine
+    # takes the wall-clock figure down with it, much less this one).
+    return {'rtf': simulated_s / ((last_wall - first_wall) * 1e-9),
+            'rtf_cpu': simulated_s / max(last_cpu - first_cpu, 1e-9), 'gaps': gaps,
+            'samples': len(stamps)}
 
 
 def real_time(context, seconds):
@@ -212,9 +219,9 @@ def main(argv=None):
         baseline = pure_simulator_rtf()
         # Alternated, so that a change of the machine's load hits both alike.
         load = os.getloadavg()[0]
-        rtf, gaps, count = as_fast_as_possible(context, args.fast_seconds)
-        rtf_state, _, _ = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
-        rtf_second, _, _ = as_fast_as_possible(context, args.fast_seconds)
+        every = as_fast_as_possible(context, args.fast_seconds)
+        state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
+        every_again = as_fast_as_possible(context, args.fast_seconds)
         load = max(load, os.getloadavg()[0])
         rt = real_time(context, run_seconds)
     finally:
@@ -223,15 +230,19 @@ def main(argv=None):
         ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
          '-', '-'],
         ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output: real-time factor '
-         '(two runs, around the next)', f'{rtf:.0f}, {rtf_second:.0f}', f'>= {TARGETS["rtf"]:.0f}',
-         verdict(min(rtf, rtf_second) >= TARGETS['rtf'])],
+         '(two runs, around the next)', f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}',
+         f'>= {TARGETS["rtf"]:.0f}',
+         verdict(min(every['rtf'], every_again['rtf']) >= TARGETS['rtf'])],
         ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
-         f'{rtf_state:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
-         verdict(rtf_state >= TARGETS['rtf_state'])],
+         f'{state["rtf"]:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
+         verdict(state['rtf'] >= TARGETS['rtf_state'])],
+        ['  per CPU second of the node: every output (two runs) / state outputs only',
+         f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
+         '-'],
         ['  load average (1 min) of the machine during these runs', f'{load:.2f}', '-', '-'],
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
-        ['  samples received by the Python probe / gaps in them', f'{count} / {gaps}', '-',
-         '-'],
+        ['  samples received by the Python probe / gaps in them (every output, first run)',
+         f'{every["samples"]} / {every["gaps"]}', '-', '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',
