@@ -80,12 +80,14 @@ STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
 STOP_TIMEOUT_S = 5.0
 PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
+                '/attitude/imu', '/attitude/angular_momentum', '/attitude/odometry',
+                '/attitude/pose', '/attitude/markers', '/diagnostics', '/clock')
 #: Topics that carry one message per sample, by the process publishing them: a stretch is
 #: complete when each has its last one.
 PER_SAMPLE_TOPICS = {
     'attitude_node': ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                      '/attitude/imu', '/attitude/angular_momentum', '/clock'),
+                      '/attitude/imu', '/attitude/angular_momentum', '/attitude/odometry',
+                      '/attitude/pose', '/clock'),
     'slew_controller': ('/torque', '/slew/error'),
     'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
 }
