@@ -10,7 +10,7 @@ import importlib
 import sys
 
 BENCHMARKS = ('bench_rotations', 'bench_dynamics', 'bench_node', 'bench_lockstep',
-              'bench_conversion_node')
+              'bench_conversion_node', 'bench_sensors')
 
 
 def main(argv=None):
