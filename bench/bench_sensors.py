@@ -147,13 +147,18 @@ def _loop(seconds, with_sensors):
 
 
 def loop_factor(seconds=10, repeat=3):
-    """Time plant + sensors and the plant alone end to end, alternating; best of ``repeat``."""
-    with_sensors = plant = float('inf')
+    """
+    Time plant + sensors and the plant alone end to end, alternating, ``repeat`` times each.
+
+    Returns the real-time factors (simulated s per wall s) of every repeat, with sensors and
+    without, and the number of measurements output in one run.
+    """
+    with_sensors, plant = [], []
     for _ in range(repeat):
         elapsed, outputs = _loop(seconds, True)
-        with_sensors = min(with_sensors, elapsed)
-        plant = min(plant, _loop(seconds, False)[0])
-    return seconds / with_sensors, seconds / plant, outputs
+        with_sensors.append(seconds / elapsed)
+        plant.append(seconds / _loop(seconds, False)[0])
+    return with_sensors, plant, outputs
 
 
 def main(argv=None):
@@ -189,12 +194,18 @@ def main(argv=None):
                    f'{plant_per_second / 1000.0:.3f}', '100.0 %'))
     print_table(('per simulated second', 'ms', 'of plant'), budget,
                 title='Budget at typical rates (from the costs above)')
-    factor, plant_factor, outputs = loop_factor(repeat=2 if arguments.quick else 5)
+    factors, plant_factors, outputs = loop_factor(repeat=2 if arguments.quick else 5)
+    factor = max(factors)
     ros_ms = 1000.0 * (1.0 / LOOP_TARGET - 1.0 / factor)
-    print_table(('loop, 10 simulated s, best of repeats', 'real-time factor'),
-                [('plant + 4 sensors + scheduler (no ROS)', f'{factor:.0f}x'),
-                 ('baseline: plant alone', f'{plant_factor:.0f}x')],
-                title=f'End to end ({outputs} measurements)')
+    print_table(('loop, 10 simulated s', 'real-time factor, best', 'range over repeats'),
+                [('plant + 4 sensors + scheduler (no ROS)', f'{factor:.0f}x',
+                  f'{min(factors):.0f}x to {max(factors):.0f}x'),
+                 ('baseline: plant alone', f'{max(plant_factors):.0f}x',
+                  f'{min(plant_factors):.0f}x to {max(plant_factors):.0f}x')],
+                title=f'End to end ({outputs} measurements per run)')
+    print('\n(End to end includes what the cost table leaves out (building the lists of due '
+          'measurements, cache effects of the interleaving); on a shared machine compare the '
+          'ranges: differences within them are noise.)')
     share = sensors_per_second / plant_per_second
     print(f'\nVerdict: sensors add {100 * share:.1f} % to the plant: '
           f'{"met" if share <= SHARE_TARGET else "NOT met"} (<= {100 * SHARE_TARGET:.0f} %); '

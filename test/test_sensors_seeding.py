@@ -96,6 +96,23 @@ def test_a_noise_change_scales_the_same_draws_from_the_next_sample():
         StarTracker().set_parameters(cross_boresight_noise_arcsec=-1.0)
 
 
+def test_a_gyro_noise_change_takes_effect_at_the_next_sample_on_the_same_draws():
+    # ARW only, static: each output is ARW / sqrt(dt) N; doubling ARW doubles it exactly (a
+    # power of two), from the sample after the change, and changes no draw.
+    def outputs(change_at):
+        gyro = Gyro(rate_hz=50, noise_seed=8, angle_random_walk=1e-4)
+        out = []
+        for k in range(100):
+            if k == change_at:
+                gyro.set_parameters(angle_random_walk=2e-4)
+            out.append(gyro.measure(gyro.next_time_ns, (0.0, 0.0, 0.0)).angular_velocity)
+        return np.array(out)
+
+    steady, changed = outputs(None), outputs(60)
+    assert np.array_equal(changed[:60], steady[:60])
+    assert np.array_equal(changed[60:], 2.0 * steady[60:])
+
+
 def test_the_stream_is_the_same_whatever_the_block_size_and_the_key_is_stable():
     streams = [NoiseStream(11, 'gyro', 6, block=block) for block in (1, 7, 256)]
     drawn = []
