@@ -20,7 +20,7 @@ Python process, ``--echo``) that republishes each ``QuaternionStamped`` unchange
   lossless while messages in = out.
 
 The node spins with rclpy's C++ EventsExecutor
-(:func:`attitude_sim.nodes.conversion_node.make_executor`) and reads its inputs with a depth-1000
+(:func:`attitude_sim.nodes.node_main.events_executor`) and reads its inputs with a depth-1000
 queue; the echo rows separate those two effects: the stock
 ``SingleThreadedExecutor`` with the contract's depth 10, with depth 1000, and the node's
 executor.
@@ -36,8 +36,8 @@ import sys
 import threading
 import time
 
-from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, make_executor, QOS
-from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, QOS
+from attitude_sim.nodes.node_main import events_executor, run_node
 from bench.common import microseconds_per_call, print_table, start_in_own_graph
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -70,7 +70,7 @@ def echo_main(executor, depth):
         return node
 
     # 'node': spun exactly as conversion_node's main() spins; else rclpy's Python executor.
-    return run_node('echo', make_echo, make_executor if executor == 'node' else None)
+    return run_node('echo', make_echo, events_executor if executor == 'node' else None)
 
 
 def cpu_seconds(pid):

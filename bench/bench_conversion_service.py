@@ -6,7 +6,7 @@ Conversion as a service: round trip of one call through ConversionClient, agains
 The converter is the installed ``conversion_node`` in its own process (as ``ros2 run`` starts
 it). The baseline, measured in the same run, is the round trip of a standard rclpy service,
 ``std_srvs/Trigger``, served by a tiny server in its own process (``--trigger-server``) that
-spins exactly as the converter does (:func:`attitude_sim.nodes.conversion_node.make_executor`:
+spins exactly as the converter does (:func:`attitude_sim.nodes.node_main.events_executor`:
 rclpy's C++ ``EventsExecutor``, driven by ``spin_once`` with a timeout).
 
 This process calls both, one call after the other, in blocks of ``BLOCK`` calls taking turns
@@ -39,8 +39,7 @@ import threading
 import time
 
 from attitude_sim.nodes.conversion_client import ConversionClient
-from attitude_sim.nodes.conversion_node import make_executor
-from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.node_main import events_executor, run_node
 from bench.bench_conversion_node import NODE, start, stop
 from bench.common import print_table, start_in_own_graph
 import numpy as np
@@ -79,7 +78,7 @@ class Caller:
         self.helper = ConversionClient(caller)
         self.triggers = [node.create_client(Trigger, '/trigger_server/trigger')
                          for node in (events, background)]
-        self.executors = [make_executor(context), SingleThreadedExecutor(context=context)]
+        self.executors = [events_executor(context), SingleThreadedExecutor(context=context)]
         for executor, node in zip(self.executors, (events, background)):
             executor.add_node(node)
         self._running = True
@@ -172,7 +171,7 @@ def main(argv=None):
     parser.add_argument('--trigger-server', action='store_true', help=argparse.SUPPRESS)
     options = parser.parse_args(argv)
     if options.trigger_server:
-        return run_node('trigger_server', trigger_server, make_executor)
+        return run_node('trigger_server', trigger_server, events_executor)
     if not start_in_own_graph(NODE):
         return 1
     processes = [start([NODE]), start([sys.executable, '-m', 'bench.bench_conversion_service',

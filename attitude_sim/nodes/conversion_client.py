@@ -63,11 +63,11 @@ import time
 import typing
 
 from attitude_sim.core.rotations import body_rates_to_euler_rates
-from attitude_sim.nodes.conversion_node import (INPUT_QOS, make_executor, NO_DATA, NODE_NAME,
-                                                QOS)
+from attitude_sim.nodes.conversion_node import INPUT_QOS, NO_DATA, NODE_NAME, QOS
 from attitude_sim.nodes.messages import (all_finite, NANOSECONDS_PER_SECOND, quaternion_values,
                                          set_quaternion, set_vector3, stamp_from_nanoseconds,
                                          vector3_values)
+from attitude_sim.nodes.node_main import events_executor
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import ParameterEvent, ParameterType
 from rcl_interfaces.srv import GetParameters
@@ -204,7 +204,7 @@ class ConversionClient:
                                        self._on_parameter_event, qos_profile_parameter_events)
         self._get_parameters = self._node.create_client(GetParameters,
                                                         f'{converter}/get_parameters')
-        self._executor = make_executor(node.context)
+        self._executor = events_executor(node.context)
         self._executor.add_node(self._node)
         self._spin_lock = threading.Lock()
         self._waiting = set()  # the events of the calls waiting, to wake when one stops spinning

@@ -63,8 +63,8 @@ Request and reply (the converter used as a service, e.g. by
 
 The per-message path uses the rotations module's plain-float single-rotation path and one
 reused message object per output topic, and :func:`main` spins with rclpy's C++
-``EventsExecutor`` where available (see :func:`make_executor`): it keeps up with a 2 kHz
-stream (see ``bench/bench_conversion_node.py``).
+``EventsExecutor`` where available (see :func:`attitude_sim.nodes.node_main.events_executor`):
+it keeps up with a 2 kHz stream (see ``bench/bench_conversion_node.py``).
 """
 
 import functools
@@ -76,11 +76,10 @@ from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUEN
                                          quaternion_canonical, quaternion_to_euler,
                                          quaternion_to_rotation_vector)
 from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
-from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.node_main import events_executor, run_node
 from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu
@@ -324,26 +323,9 @@ class ConversionNode(Node):
         return (self._rates_out, self._to_topic(rates)), euler
 
 
-def make_executor(context):
-    """
-    Return rclpy's C++ ``EventsExecutor`` where this rclpy has it, else the standard one.
-
-    The ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) dispatches a message
-    for about a fifth of the CPU of the Python ``SingleThreadedExecutor``, which alone spends
-    most of a core at 2 kHz. Its ``spin()`` (and ``spin_once()`` without a timeout)
-    busy-waits in rclpy 7.1.5; the shared spin loop calls ``spin_once`` with a timeout, which
-    sleeps when idle.
-    """
-    try:
-        from rclpy.experimental import EventsExecutor
-    except ImportError:
-        return SingleThreadedExecutor(context=context)
-    return EventsExecutor(context=context)
-
-
 def main(args=None):
     """Run conversion_node; exit 2 with one line on a bad start-up parameter or --ros-args."""
-    return run_node('conversion_node', ConversionNode, make_executor, args=args)
+    return run_node('conversion_node', ConversionNode, events_executor, args=args)
 
 
 if __name__ == '__main__':

@@ -75,6 +75,22 @@ def spin_until_shutdown(node, stop, executor=None):
         executor.shutdown(timeout_sec=1.0)
 
 
+def events_executor(context):
+    """
+    Return rclpy's C++ ``EventsExecutor`` where this rclpy has it, else the standard one.
+
+    The ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) dispatches a message
+    for about a fifth of the CPU of the Python ``SingleThreadedExecutor``. Its ``spin()`` (and
+    ``spin_once()`` without a timeout) busy-waits in rclpy 7.1.5; :func:`spin_until_shutdown`
+    calls ``spin_once`` with a timeout, which sleeps when idle.
+    """
+    try:
+        from rclpy.experimental import EventsExecutor
+    except ImportError:
+        return SingleThreadedExecutor(context=context)
+    return EventsExecutor(context=context)
+
+
 def _rcl_reason(error):
     text = _SOURCE_LOCATION.sub('', str(error))
     return text.replace('failed to initialize rcl: ', '', 1)

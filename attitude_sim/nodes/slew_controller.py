@@ -33,7 +33,7 @@ import sys
 from attitude_sim.core.control import SlewController
 from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                          vector3_values)
-from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.node_main import events_executor, run_node
 from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec, Range
 from attitude_sim.nodes.plant_parameters import (attitude_from_parameters, INERTIA,
                                                  nonzero_quaternion)
@@ -163,7 +163,7 @@ class SlewControllerNode(Node):
 
 def main(args=None):
     """Run slew_controller; exit 2 with one line on a bad start-up parameter."""
-    return run_node('slew_controller', SlewControllerNode, args=args)
+    return run_node('slew_controller', SlewControllerNode, events_executor, args=args)
 
 
 if __name__ == '__main__':
