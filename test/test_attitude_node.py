@@ -193,7 +193,7 @@ def test_bad_torque_input_is_dropped_without_touching_the_state():
             if k % 20 == 0:
                 executor.spin_once(timeout_sec=0)
         spin_until(executor, lambda: got.count('attitude/quaternion') > 100, DEADLINE_S, 'samples')
-        assert node._rejected_commands > 0
+        assert node._inputs[0].rejected > 0
     reference = AttitudeSimulator(SimulatorConfig(
         inertia=Inertia.from_values(MOMENTS), initial_quaternion=(0, 0, 0, 1),
         initial_body_rates=tuple(RATES), integration_step_ns=1_000_000, integrator='rk4',

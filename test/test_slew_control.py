@@ -13,6 +13,7 @@ import math
 from attitude_sim.core.control import attitude_error, pd_gains, SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.core.wheels import ReactionWheel, WheelArray
 from attitude_sim.nodes.parameters import ParameterError
 from attitude_sim.nodes.slew_controller import (CONTROLLER_PARAMETERS, SlewControllerNode,
                                                 target_from)
@@ -211,3 +212,79 @@ def test_node_refuses_bad_start_up_parameters_with_one_line(overrides, message):
                 Parameter(name, value=value) for name, value in overrides.items()])
     assert str(refused.value).startswith(message)
     assert '\n' not in str(refused.value)
+
+
+# -- wheel mode -------------------------------------------------------------------------------
+
+def pyramid(tilt=math.acos(1.0 / math.sqrt(3.0))):
+    return [(math.sin(tilt) * math.cos(k * math.pi / 2),
+             math.sin(tilt) * math.sin(k * math.pi / 2), math.cos(tilt)) for k in range(4)]
+
+
+def test_wheel_allocation_by_hand():
+    # Pyramid at 54.74 deg: G G^T = 4/3 I, so pinv(G) = 3/4 G^T and u = -3/4 G^T T.
+    axes = pyramid()
+    wheels = WheelArray(axes, [5e-5] * 4)
+    torque = (1e-3, -2e-3, 0.5e-3)
+    by_hand = [-0.75 * float(np.dot(axis, torque)) for axis in axes]
+    assert wheels.motor_torques(torque) == pytest.approx(by_hand, rel=1e-12, abs=1e-18)
+    # The body feels -G u = T, and u has no null-space part (+, -, +, - spins nothing).
+    reaction = -np.array(axes).T @ np.array(wheels.motor_torques(torque))
+    np.testing.assert_allclose(reaction, torque, rtol=0, atol=1e-18)
+    assert abs(np.dot(wheels.motor_torques(torque), [1, -1, 1, -1])) < 1e-18
+    # Three wheels along the body axes: u = -T; one along z only: the z part, x and y lost.
+    assert WheelArray(np.eye(3), [1e-4] * 3).motor_torques(torque) == \
+        pytest.approx((-1e-3, 2e-3, -0.5e-3), abs=1e-18)
+    assert WheelArray([(0.0, 0.0, 2.0)], [1e-4]).motor_torques(torque) == \
+        pytest.approx((-0.5e-3,), abs=1e-18)
+
+
+def test_wheel_mode_gyroscopic_term_holds_the_wheels_momentum_and_gains_the_rate_inertia():
+    wn, zeta, spin = 0.2, 1.0, 5e-5
+    axes = pyramid()
+    wheels = WheelArray(axes, [spin] * 4)
+    controller = SlewController(CUBESAT, (0.0, 0.0, 0.0, 1.0), wn, zeta, wheels=wheels)
+    w, speeds = np.array([0.01, -0.02, 0.015]), [300.0, -120.0, 50.0, 10.0]
+    inertia = Inertia.from_values(CUBESAT).tensor
+    h = sum(spin * speed * np.array(axis) for speed, axis in zip(speeds, axes))
+    rate_inertia = inertia - sum(spin * np.outer(axis, axis) for axis in axes)
+    # At the target: T = -Kd w + w x (I w + h), Kd = 2 zeta wn (I - L).
+    expected = -2 * zeta * wn * rate_inertia @ w + np.cross(w, inertia @ w + h)
+    torque = controller.torque((0.0, 0.0, 0.0, 1.0), w, speeds)
+    np.testing.assert_allclose(torque, expected, rtol=1e-12, atol=1e-18)
+    assert controller.wheel_torques((0.0, 0.0, 0.0, 1.0), w, speeds) == pytest.approx(
+        [-0.75 * float(np.dot(axis, expected)) for axis in axes], rel=1e-12, abs=1e-18)
+    with pytest.raises(ValueError, match='4 wheels'):
+        controller.wheel_torques((0.0, 0.0, 0.0, 1.0), w, speeds[:3])
+    with pytest.raises(ValueError, match='no wheels'):
+        SlewController(CUBESAT, (0.0, 0.0, 0.0, 1.0), wn, zeta).wheel_torques(
+            (0.0, 0.0, 0.0, 1.0), w, speeds)
+
+
+def test_wheel_mode_gives_the_documented_second_order_response():
+    # Three big wheels (a third of the inertia spins with them): only with the gains of I - L
+    # and the wheels' momentum in the gyroscopic term is the error e0 (1 + wn t) exp(-wn t).
+    wn, e0 = 0.5, 1e-3
+    moments = (0.185, 0.144, 0.061)
+    spins = tuple(m / 3 for m in moments)
+    wheels = tuple(ReactionWheel(axis, spin, 1.0, 1e4) for axis, spin in zip(np.eye(3), spins))
+    axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
+    simulator = AttitudeSimulator(SimulatorConfig(
+        inertia=Inertia.from_values(moments), initial_quaternion=tuple(
+            Rotation.from_rotvec(e0 * axis).as_quat()), initial_body_rates=(0.0, 0.0, 0.0),
+        integration_step_ns=1_000_000, integrator='rk4', publish_rate=1000.0, wheels=wheels,
+        initial_wheel_speeds=(20.0, -30.0, 40.0)))
+    controller = SlewController(moments, (0.0, 0.0, 0.0, 1.0), wn, 1.0,
+                                wheels=WheelArray(np.eye(3), spins))
+    sample = simulator.advance(0)[0]
+    for _ in range(4000):
+        simulator.set_wheel_torque_command(controller.wheel_torques(
+            sample.quaternion, sample.body_rates, sample.wheel_speeds))
+        sample = simulator.advance_to_next_sample()
+    t = sample.time_ns * 1e-9
+    expected = e0 * (1 + wn * t) * math.exp(-wn * t) * axis
+    assert np.allclose(controller.error(sample.quaternion), expected, rtol=0, atol=1e-6)
+    # The same loop with the locked inertia in the gains (a plain torque controller's) is off.
+    plain = SlewController(moments, (0.0, 0.0, 0.0, 1.0), wn, 1.0)
+    gains = np.diag(plain._kp) / np.diag(controller._kp)
+    np.testing.assert_allclose(gains, 1.5)

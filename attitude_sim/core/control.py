@@ -34,6 +34,20 @@ Every axis then behaves as a second-order system of natural frequency ``wn`` (ra
 damping ratio ``zeta``, and the settling time to a fraction ``f`` of the initial error is about
 ``-ln(f) / (zeta wn)`` once the torque is no longer saturated.
 
+With reaction wheels (``wheels``, a :class:`~attitude_sim.core.wheels.WheelArray`) the body
+feels ``-G u`` from the motor torques ``u`` and Euler's equations become
+``(I - L) dw/dt = -G u - omega x (I omega + h)`` (``I`` the inertia with the wheels locked,
+``L = sum J g g^T`` the part that spins with them, ``h = sum J W g`` the wheels' momentum
+relative to the body, from their speeds ``W``). The same law then runs with the gains of the
+rate inertia ``I - L`` and the whole momentum in the gyroscopic term,
+
+    T = -Kp e - Kd omega + omega x (I omega + h),   Kp = wn^2 (I - L),  Kd = 2 zeta wn (I - L)
+
+(``T`` saturated per axis), and the wheels are commanded ``u = -pinv(G) T``
+(:meth:`~attitude_sim.core.wheels.WheelArray.motor_torques`), so that the body feels ``T`` and
+the closed loop is the one above. Wheel friction and the wheels' own torque and speed limits act
+on top, as disturbances the feedback corrects.
+
 Saturation is what makes large slews slow: while a component is clipped the decoupling is lost
 and the slew is no longer about the eigen-axis, but the D term still dissipates energy, so the
 loop converges. A command delay ``tau`` (a controller running behind the plant) costs phase
@@ -54,8 +68,9 @@ def pd_gains(inertia, natural_frequency, damping_ratio):
 
     Parameters
     ----------
-    inertia : attitude_sim.core.dynamics.Inertia or sequence of float
-        Body inertia (3 principal moments or 9 row-major values), kg m^2.
+    inertia : attitude_sim.core.dynamics.Inertia, sequence of float or ndarray
+        Body inertia (3 principal moments or 9 row-major values), kg m^2; a ``(3, 3)`` ndarray
+        is used as it is (e.g. the rate inertia ``I - L`` with wheels, positive definite).
     natural_frequency : float
         ``wn`` > 0, rad/s.
     damping_ratio : float
@@ -69,7 +84,8 @@ def pd_gains(inertia, natural_frequency, damping_ratio):
     """
     if not natural_frequency > 0.0 or not damping_ratio > 0.0:
         raise ValueError('natural_frequency and damping_ratio must be positive')
-    tensor = _as_inertia(inertia).tensor
+    tensor = inertia if isinstance(inertia, np.ndarray) and inertia.shape == (3, 3) else \
+        _as_inertia(inertia).tensor
     return (natural_frequency ** 2 * tensor, 2.0 * damping_ratio * natural_frequency * tensor)
 
 
@@ -112,6 +128,9 @@ class SlewController:
         Closed-loop ``zeta``.
     max_torque : float
         Per-axis saturation, N m; 0 = none.
+    wheels : attitude_sim.core.wheels.WheelArray, optional
+        Reaction wheels to command (:meth:`wheel_torques`); the gains then use ``I - L`` and
+        the gyroscopic term the wheels' momentum (see the module docstring).
 
     Examples
     --------
@@ -123,8 +142,12 @@ class SlewController:
     """
 
     def __init__(self, inertia, target_quaternion, natural_frequency, damping_ratio,
-                 max_torque=0.0):
+                 max_torque=0.0, wheels=None):
         self._inertia = _as_inertia(inertia)
+        self._wheels = wheels
+        # The gains act through dw/dt, whose inertia excludes what spins with the wheels.
+        self._gain_inertia = self._inertia if wheels is None else \
+            self._inertia.tensor - wheels.free_inertia
         self.set_target(target_quaternion)
         self.set_gains(natural_frequency, damping_ratio)
         self.set_max_torque(max_torque)
@@ -140,7 +163,7 @@ class SlewController:
 
     def set_gains(self, natural_frequency, damping_ratio):
         """Use the gains of :func:`pd_gains` for ``wn`` (rad/s) and ``zeta``."""
-        self._kp, self._kd = pd_gains(self._inertia, natural_frequency, damping_ratio)
+        self._kp, self._kd = pd_gains(self._gain_inertia, natural_frequency, damping_ratio)
 
     def set_max_torque(self, max_torque):
         """Clip each torque component to +-``max_torque`` N m; 0 = no saturation."""
@@ -152,7 +175,7 @@ class SlewController:
         """Return the error rotation vector, rad, body axes (see :func:`attitude_error`)."""
         return attitude_error(self._target, quaternion)
 
-    def torque(self, quaternion, body_rates):
+    def torque(self, quaternion, body_rates, wheel_speeds=None):
         """
         Return the torque command for one state.
 
@@ -162,22 +185,41 @@ class SlewController:
             Current attitude ``(x, y, z, w)``.
         body_rates : sequence of 3 float
             Current ``omega``, rad/s, body axes.
+        wheel_speeds : sequence of float, optional
+            With ``wheels``: their speeds relative to the body, rad/s, in the array's order.
 
         Returns
         -------
         tuple of 3 float
-            Torque in body axes, N m, after saturation.
+            Torque in body axes, N m, after saturation: the torque the body is to feel.
 
         """
         dq = _shorter(quaternion_multiply(quaternion_conjugate(self._target), quaternion))
         error = 2.0 * np.asarray(dq[:3], dtype=float)
         omega = np.asarray(body_rates, dtype=float)
-        gyroscopic = np.cross(omega, self._inertia.tensor @ omega)
+        momentum = self._inertia.tensor @ omega
+        if self._wheels is not None:
+            momentum = momentum + self._wheels.momentum(wheel_speeds)
+        gyroscopic = np.cross(omega, momentum)
         command = -self._kp @ error - self._kd @ omega + gyroscopic
         if self._max_torque > 0.0:
             command = np.clip(command, -self._max_torque, self._max_torque)
         # Plain floats: an exact zero stays 0.0 (never -0.0) for the message and the doctest.
         return tuple(float(v) + 0.0 for v in command)
+
+    def wheel_torques(self, quaternion, body_rates, wheel_speeds):
+        """
+        Return the wheels' motor torque commands for one state, N m, in the array's order.
+
+        ``u = -pinv(G) T`` with ``T`` = :meth:`torque` (the body feels ``T``). Requires
+        ``wheels``.
+        """
+        if self._wheels is None:
+            raise ValueError('this controller has no wheels to command')
+        if len(wheel_speeds) != self._wheels.size:
+            raise ValueError('%d wheel speeds for %d wheels'
+                             % (len(wheel_speeds), self._wheels.size))
+        return self._wheels.motor_torques(self.torque(quaternion, body_rates, wheel_speeds))
 
 
 def _as_inertia(inertia):
@@ -204,29 +246,31 @@ class BDotController:
     ----------
     gain : float
         ``k`` > 0, A m^2 s / T.
-    max_dipole : float
-        Per-axis limit of the command, A m^2 (> 0).
+    max_dipole : float or sequence of 3 float
+        Limit of the command, A m^2 (> 0): one for every body axis, or one per axis.
 
     """
 
     def __init__(self, gain, max_dipole):
-        if not gain > 0.0 or not max_dipole > 0.0:
-            raise ValueError('gain and max_dipole must be positive')
+        limits = (max_dipole,) * 3 if isinstance(max_dipole, (int, float)) else max_dipole
+        self.max_dipole = tuple(float(v) for v in limits)
+        if not gain > 0.0 or len(self.max_dipole) != 3 or \
+                not all(v > 0.0 for v in self.max_dipole):
+            raise ValueError('gain and max_dipole must be positive (max_dipole: 1 or 3 values)')
         self.gain = float(gain)
-        self.max_dipole = float(max_dipole)
         self._previous = None
 
     def dipole(self, time_s, field_body):
         """
         Return the dipole command (A m^2, body axes) for a reading at ``time_s`` (s).
 
-        The first reading (and one at the same time as the last) gives zero: no rate yet.
+        The first reading, and one not later than the last (the readings restarted, e.g. a
+        plant reset), give zero: no rate yet.
         """
         field = tuple(float(v) for v in field_body)
         previous, self._previous = self._previous, (float(time_s), field)
         if previous is None or time_s <= previous[0]:
             return (0.0, 0.0, 0.0)
         scale = -self.gain / (time_s - previous[0])
-        limit = self.max_dipole
         return tuple(min(limit, max(-limit, scale * (now - before))) + 0.0
-                     for now, before in zip(field, previous[1]))
+                     for now, before, limit in zip(field, previous[1], self.max_dipole))

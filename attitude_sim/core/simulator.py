@@ -42,7 +42,7 @@ from fractions import Fraction
 import math
 from typing import NamedTuple
 
-from attitude_sim.core.dynamics import Inputs
+from attitude_sim.core.dynamics import InertiaError, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations import quaternion_to_euler
 from attitude_sim.core.spacecraft import Spacecraft
@@ -165,6 +165,9 @@ class Sample(NamedTuple):
         Geomagnetic field in body axes, T.
     dipole : tuple of 3 float
         Applied dipole (command after saturation, plus the residual), A m^2, body axes.
+    dipole_saturated : tuple of 3 bool
+        Per body axis: the magnetorquer command in force exceeded ``max_dipole`` (with
+        magnetorquers only).
     gravity_gradient_torque, magnetic_torque : tuple of 3 float
         N m, body axes.
 
@@ -189,6 +192,7 @@ class Sample(NamedTuple):
     attitude_lvlh: tuple = None
     magnetic_field: tuple = None
     dipole: tuple = None
+    dipole_saturated: tuple = None
     gravity_gradient_torque: tuple = None
     magnetic_torque: tuple = None
 
@@ -212,17 +216,33 @@ def rate_limits(integrator, step_ns):
     return RateLimits(method.stability_limit / dt, method.accurate_rate(dt))
 
 
+class StartupError(str):
+    """
+    Why a configuration cannot start: the sentence, and :attr:`field`, the part it is about.
+
+    ``field`` names the :class:`SimulatorConfig` field at fault: ``'initial_body_rates'``,
+    ``'initial_wheel_speeds'``, ``'wheels.spin_inertia'`` or ``'wheels.viscous_friction'``.
+    """
+
+    def __new__(cls, text, field):
+        """Make the sentence ``text`` about the config field ``field``."""
+        error = super().__new__(cls, text)
+        error.field = field
+        return error
+
+
 def startup_check(config):
     """
     Check that the initial state of ``config`` can be integrated.
 
     Returns
     -------
-    error : str or None
+    error : StartupError or None
         Why the simulator would halt at once or integrate nonsense (initial rates beyond the
         stability limit; a wheel faster than its ``max_speed``; wheel friction too stiff for
-        the step, ``viscous dt / J`` beyond the method's real-axis limit), in one sentence
-        naming the values; None when it can start.
+        the step, ``viscous dt / J`` beyond the method's real-axis limit; wheels whose spin
+        inertia the spacecraft's inertia cannot hold), in one sentence naming the values;
+        None when it can start.
     warning : str or None
         Initial rates beyond the accuracy promise; None when within it.
 
@@ -233,21 +253,28 @@ def startup_check(config):
     dt = config.integration_step_ns / NANOSECONDS_PER_SECOND
     dt_text = _seconds_text(config.integration_step_ns)
     if not rate <= limits.stable:
-        return ('initial body rates |w| = %.6g rad/s cannot be integrated with %s at %s: the '
-                'stability limit is %.6g rad/s (|w| dt <= %.3g); use a shorter '
-                'integration_step' % (rate, config.integrator, dt_text, limits.stable,
-                                      method.stability_limit)), None
+        return StartupError(
+            'initial body rates |w| = %.6g rad/s cannot be integrated with %s at %s: the '
+            'stability limit is %.6g rad/s (|w| dt <= %.3g); use a shorter integration_step'
+            % (rate, config.integrator, dt_text, limits.stable, method.stability_limit),
+            'initial_body_rates'), None
+    try:
+        Spacecraft(config)
+    except InertiaError as error:
+        return StartupError(str(error), 'wheels.spin_inertia'), None
     speeds = tuple(config.initial_wheel_speeds) or (0.0,) * len(config.wheels)
     for index, (wheel, speed) in enumerate(zip(config.wheels, speeds)):
         if not abs(float(speed)) <= wheel.max_speed:
-            return ('initial speed %.6g rad/s of wheel %d exceeds its max_speed %.6g rad/s'
-                    % (speed, index, wheel.max_speed)), None
+            return StartupError('initial speed %.6g rad/s of wheel %d exceeds its max_speed '
+                                '%.6g rad/s' % (speed, index, wheel.max_speed),
+                                'initial_wheel_speeds'), None
         stiffness = wheel.viscous_friction * dt / wheel.spin_inertia
         if stiffness > method.real_stability_limit:
-            return ('viscous friction of wheel %d decays at %.6g /s, too fast for %s at %s '
-                    '(viscous dt / J = %.3g > %.3g); use a shorter integration_step'
-                    % (index, stiffness / dt, config.integrator, dt_text, stiffness,
-                       method.real_stability_limit)), None
+            return StartupError(
+                'viscous friction of wheel %d decays at %.6g /s, too fast for %s at %s '
+                '(viscous dt / J = %.3g > %.3g); use a shorter integration_step'
+                % (index, stiffness / dt, config.integrator, dt_text, stiffness,
+                   method.real_stability_limit), 'wheels.viscous_friction'), None
     if rate > limits.accurate:
         return None, ('initial body rates |w| = %.6g rad/s exceed %.6g rad/s, up to which %s at '
                       '%s holds the attitude to 1e-9 rad over 10 minutes' % (
@@ -292,7 +319,8 @@ class AttitudeSimulator:
         if self._spacecraft.wheels is not None:
             self.set_wheel_torque_command((0.0,) * self._spacecraft.wheels.size)
         if self._spacecraft.magnetic is not None:
-            self._inputs.dipole = self._spacecraft.magnetic.applied_dipole((0.0,) * 3)[0]
+            self._inputs.dipole, self._dipole_saturated = \
+                self._spacecraft.magnetic.applied_dipole((0.0,) * 3)
         self._time_ns = 0
         self._steps_taken = 0
         self._last_sample_ns = -1
@@ -420,6 +448,11 @@ class AttitudeSimulator:
             raise ValueError(f'wheel torques must be {wheels.size} finite numbers, got {values!r}')
         self._inputs.wheel_torques = values
 
+    @property
+    def wheel_torque_command(self):
+        """Return the motor torque commands in force, N m, one per wheel, before saturation."""
+        return self._inputs.wheel_torques
+
     def set_dipole_command(self, dipole):
         """
         Hold the magnetorquers' dipole command (A m^2, body axes) from the next step on.
@@ -433,8 +466,9 @@ class AttitudeSimulator:
             raise ValueError('no magnetorquers are configured (max_dipole)')
         if len(values) != 3 or not all(math.isfinite(v) for v in values):
             raise ValueError(f'dipole must be 3 finite numbers, got {values!r}')
-        self._inputs.dipole, saturated = self._spacecraft.magnetic.applied_dipole(values)
-        return saturated
+        self._inputs.dipole, self._dipole_saturated = \
+            self._spacecraft.magnetic.applied_dipole(values)
+        return self._dipole_saturated
 
     def _saturate(self):
         limit = self._max_torque
@@ -564,6 +598,10 @@ class AttitudeSimulator:
         state = self._state
         q = state[:4]
         (yaw, pitch, roll), gimbal_lock = quaternion_to_euler(q, '321', return_singular=True)
+        extra = self._spacecraft.outputs(self._time_ns / NANOSECONDS_PER_SECOND, state,
+                                         self._inputs)
+        if self._spacecraft.has_magnetorquers:
+            extra['dipole_saturated'] = self._dipole_saturated
         return Sample(
             time_ns=self._time_ns,
             quaternion=q,
@@ -574,6 +612,5 @@ class AttitudeSimulator:
             kinetic_energy=self._model.kinetic_energy(state),
             quaternion_norm_error=self._last_stepper.norm_error,
             accuracy_exceeded=self._accuracy_exceeded,
-            **self._spacecraft.outputs(self._time_ns / NANOSECONDS_PER_SECOND, state,
-                                       self._inputs),
+            **extra,
         )

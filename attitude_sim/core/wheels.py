@@ -23,12 +23,26 @@ Conventions
   crosses zero speed: a step across it loses the method's order there, and a wheel held at rest
   by a motor torque below ``coulomb`` creeps around zero by ``coulomb dt / J`` instead of
   sticking (no stiction model).
+- Sign convention, for a controller: a positive motor torque accelerates wheel ``i`` about
+  ``+g_i`` and the body feels ``-u_i g_i``. With the axis matrix ``G = [g_1 ... g_N]`` (3 x N)
+  the motor torques that make the body feel the torque ``T`` are ``u = -pinv(G) T``
+  (:meth:`WheelArray.motor_torques`: the smallest ``|u|`` that does it; with fewer than three
+  independent axes, the one whose reaction is closest to ``T``).
 """
 
 from dataclasses import dataclass
 import math
 
 import numpy as np
+
+
+def unit_axis(axis):
+    """Return ``axis`` (3 finite numbers, not all zero) divided by its norm, as floats."""
+    values = tuple(float(v) for v in axis)
+    norm = math.sqrt(sum(v * v for v in values))
+    if len(values) != 3 or not 0.0 < norm < math.inf:
+        raise ValueError('wheel axis must be 3 finite numbers, not all zero: %r' % (axis,))
+    return tuple(v / norm for v in values)
 
 
 @dataclass(frozen=True)
@@ -62,12 +76,7 @@ class ReactionWheel:
 
     def __post_init__(self):
         """Check the values; store the unit axis as floats."""
-        axis = tuple(float(v) for v in self.axis)
-        norm = math.sqrt(sum(v * v for v in axis))
-        if len(axis) != 3 or not 0.0 < norm < math.inf:
-            raise ValueError('wheel axis must be 3 finite numbers, not all zero: %r'
-                             % (self.axis,))
-        object.__setattr__(self, 'axis', tuple(v / norm for v in axis))
+        object.__setattr__(self, 'axis', unit_axis(self.axis))
         for name in ('spin_inertia', 'max_torque', 'max_speed'):
             value = float(getattr(self, name))
             if not 0.0 < value < math.inf:
@@ -80,7 +89,78 @@ class ReactionWheel:
             object.__setattr__(self, name, value)
 
 
-class ReactionWheels:
+class WheelArray:
+    """
+    The geometry of a wheel array: spin axes and inertias, momentum and torque allocation.
+
+    What a controller knows of the wheels (:class:`ReactionWheels` adds the motors' limits and
+    friction for the plant).
+
+    Parameters
+    ----------
+    axes : sequence of 3-sequences of float
+        Spin axis ``g_i`` of each wheel, body axes (normalised here), dimensionless.
+    spin_inertias : sequence of float
+        ``J_i`` about each axis, kg m^2 (> 0).
+
+    Attributes
+    ----------
+    axes : tuple of tuple of 3 float
+        The unit axes.
+    spin_inertias : tuple of float
+    size : int
+        ``N``, the number of wheels.
+    axis_matrix : ndarray, shape (3, N)
+        ``G``, column ``i`` = ``g_i``.
+    free_inertia : ndarray, shape (3, 3)
+        ``sum J_i g_i g_i^T``, kg m^2: the part of the spacecraft's inertia that turns relative
+        to the body.
+
+    """
+
+    def __init__(self, axes, spin_inertias):
+        self.axes = tuple(unit_axis(axis) for axis in axes)
+        self.spin_inertias = tuple(float(v) for v in spin_inertias)
+        if not self.axes or len(self.axes) != len(self.spin_inertias):
+            raise ValueError('a wheel array needs one spin inertia per axis and at least one '
+                             'wheel, got %d axes and %d inertias'
+                             % (len(self.axes), len(self.spin_inertias)))
+        if not all(0.0 < v < math.inf for v in self.spin_inertias):
+            raise ValueError('wheel spin_inertia must be positive and finite, got %r'
+                             % (self.spin_inertias,))
+        self.size = len(self.axes)
+        self.axis_matrix = np.array(self.axes).T
+        self.axis_matrix.setflags(write=False)
+        self.free_inertia = sum((spin * np.outer(axis, axis)
+                                 for axis, spin in zip(self.axes, self.spin_inertias)),
+                                np.zeros((3, 3)))
+        self._allocation = np.linalg.pinv(self.axis_matrix)  # (N, 3)
+
+    def momentum(self, speeds):
+        """Return ``h = sum J_i W_i g_i``, N m s, body axes (floats or numpy columns)."""
+        hx = hy = hz = 0.0
+        for (gx, gy, gz), spin, speed in zip(self.axes, self.spin_inertias, speeds):
+            along = spin * speed
+            hx, hy, hz = hx + along * gx, hy + along * gy, hz + along * gz
+        return hx, hy, hz
+
+    def motor_torques(self, body_torque):
+        """
+        Return the motor torques ``u = -pinv(G) T`` (N m, one per wheel) for a body torque.
+
+        ``T`` (N m, body axes) is what the body is to feel: the reaction ``-G u`` equals it
+        when the axes span the three body axes (``u`` then has the smallest norm that does
+        it), else it is the nearest reachable torque.
+        """
+        allocated = self._allocation @ np.asarray(body_torque, dtype=float)
+        return tuple(0.0 - float(v) for v in allocated)
+
+    def __repr__(self):
+        """Return ``WheelArray(axes, spin_inertias)``."""
+        return 'WheelArray(%r, %r)' % (self.axes, self.spin_inertias)
+
+
+class ReactionWheels(WheelArray):
     """
     The wheel array as an effector: ``size`` speeds after the body rates, in wheel order.
 
@@ -94,9 +174,8 @@ class ReactionWheels:
         self.wheels = tuple(wheels)
         if not self.wheels:
             raise ValueError('a reaction wheel array needs at least one wheel')
-        self.size = len(self.wheels)
-        self.free_inertia = sum((wheel.spin_inertia * np.outer(wheel.axis, wheel.axis)
-                                 for wheel in self.wheels), np.zeros((3, 3)))
+        super().__init__([wheel.axis for wheel in self.wheels],
+                         [wheel.spin_inertia for wheel in self.wheels])
         # One flat row per wheel: full unpacking in the loops below (a starred target would
         # build a list per wheel per evaluation).
         self._rows = tuple(
@@ -143,14 +222,6 @@ class ReactionWheels:
         """Return, per wheel, whether ``|c_i| > max_torque``."""
         return tuple(abs(command) > wheel.max_torque
                      for wheel, command in zip(self.wheels, commands))
-
-    def momentum(self, speeds):
-        """Return ``h = sum J_i W_i g_i``, N m s, body axes (floats or numpy columns)."""
-        hx = hy = hz = 0.0
-        for (gx, gy, gz, spin, _, _, _, _, _), speed in zip(self._rows, speeds):
-            along = spin * speed
-            hx, hy, hz = hx + along * gx, hy + along * gy, hz + along * gz
-        return hx, hy, hz
 
     def energy(self, w, speeds):
         """Return the wheels' kinetic-energy share ``sum J_i W_i (g_i·w + W_i / 2)``, J."""

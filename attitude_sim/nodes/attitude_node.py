@@ -3,10 +3,12 @@
 """
 attitude_node: the ROS 2 shell around :class:`attitude_sim.core.simulator.AttitudeSimulator`.
 
-Torque in (``torque``), attitude out (``attitude/*``, ``/diagnostics``, ``/clock``); the ROS API
-is the contract in ``docs/interface.md``. The physics lives in the simulator, the pace in the
-pacer, pause/step/limit/lockstep in the run control; this module translates messages and
-parameters into calls on them.
+Commands in (``torque``; with the spacecraft's parts configured also ``wheels/command`` and
+``magnetorquers/command``), state out (``attitude/*``, the parts' topics, ``/diagnostics``,
+``/clock``); the ROS API is the contract in ``docs/interface.md``. The physics lives in the
+simulator, the pace in the pacer, pause/step/limit/lockstep in the run control; this module
+translates messages and parameters into calls on them. Every command input takes one path
+(:meth:`AttitudeNode._on_command`, the inputs in :mod:`attitude_sim.nodes.plant_inputs`).
 
 Stepping: the timer (steady clock) integrates in bursts of at most :data:`BURST_BUDGET_S` of
 wall time per callback, towards the simulation time the pacer says is due (or without a limit
@@ -20,15 +22,18 @@ import math
 import sys
 import time
 
-from attitude_sim.core.commands import SendingOrder
 from attitude_sim.core.lockstep import LockstepGate
 from attitude_sim.core.pacing import Pacer
 from attitude_sim.core.run_control import RunControl
 from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
-from attitude_sim.nodes.messages import all_finite, nanoseconds_from_stamp, vector3_values
+from attitude_sim.nodes.messages import nanoseconds_from_stamp
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters
-from attitude_sim.nodes.plant_outputs import DiagnosticsOutput, SampleOutputs, STATE_QOS
+from attitude_sim.nodes.plant_inputs import (CommandInput, CommandRejected, dipole_reader,
+                                             merged_wheel_command, torque_reader,
+                                             wheel_command_reader)
+from attitude_sim.nodes.plant_outputs import (DiagnosticsOutput, SampleOutputs, spacecraft_status,
+                                              SpacecraftOutputs, STATE_QOS)
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
 from geometry_msgs.msg import Vector3Stamped
@@ -36,6 +41,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
 # Wall-clock pacing wakes at least this often, so torque commands take effect promptly even
@@ -82,16 +88,23 @@ class AttitudeNode(Node):
         self._step_answers = []  # futures of ~/step calls, resolved by the next sample
         self._last_sample = None
         self._gimbal_lock_reported = False
-        self._rejected_commands = 0
-        self._torque_order = SendingOrder()  # by DDS source timestamps
         self._next_diagnostics_ns = 0
 
         self._outputs = SampleOutputs(self, self._inertial_frame, self._body_frame,
                                       values['publish_clock'])
+        self._wheel_names = values['wheel_names']
+        self._spacecraft_outputs = SpacecraftOutputs(
+            self, self._simulator.sample(), self._wheel_names,
+            (self._inertial_frame, self._body_frame, values['lvlh_frame_id']))
         self._diagnostics = DiagnosticsOutput(self)
         self._reported_timeouts = 0
         self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)
-        self.create_subscription(Vector3Stamped, 'torque', self._on_torque, STATE_QOS)
+        self._inputs = self._command_inputs(values)
+        for command_input in self._inputs:
+            self.create_subscription(
+                command_input.message_type, command_input.topic,
+                lambda message, info, command_input=command_input:
+                    self._on_command(command_input, message, info), STATE_QOS)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self.create_service(SetBool, '~/pause', self._on_pause)
         # A step's answer waits for its sample: in a group of its own, so that the default
@@ -112,6 +125,27 @@ class AttitudeNode(Node):
             f'publishing at {values["publish_rate"]:g} Hz, real_time_factor '
             f'{values["real_time_factor"]:g}' + (', lockstep' if gate else '') +
             (' (paused)' if self._run.paused else ''))
+
+    def _command_inputs(self, values):
+        """Return the configured command inputs (see :mod:`attitude_sim.nodes.plant_inputs`)."""
+        simulator, logger = self._simulator, self.get_logger()
+        inputs = [CommandInput(
+            'torque', 'torque', Vector3Stamped,
+            torque_reader(self._body_frame, self._inertial_frame),
+            lambda command: simulator.set_torque_command(command[0], inertial=command[1]),
+            logger)]
+        if self._wheel_names:
+            inputs.append(CommandInput(
+                'wheels/command', 'wheel', JointState, wheel_command_reader(self._wheel_names),
+                lambda command: simulator.set_wheel_torque_command(
+                    merged_wheel_command(simulator.wheel_torque_command, command)),
+                logger.get_child('wheels')))
+        if values['magnetorquer_max_dipole']:
+            inputs.append(CommandInput(
+                'magnetorquers/command', 'magnetorquer', Vector3Stamped,
+                dipole_reader(self._body_frame), simulator.set_dipole_command,
+                logger.get_child('magnetorquers')))
+        return tuple(inputs)
 
     # -- parameters ---------------------------------------------------------------------------
     def _apply_parameters(self, changes):
@@ -227,50 +261,45 @@ class AttitudeNode(Node):
             return
         # Waiting for ever: repeat the sample (same stamp, same state) so that a controller
         # that (re)starts meanwhile, and so missed it on the volatile topics, can answer it.
-        self._outputs.publish(self._last_sample)
+        self._publish_outputs(self._last_sample)
         self.get_logger().warning(
             f'lockstep: still waiting for the commands of the sample at t = {stamp_s:.9f} s; '
             'sample repeated', throttle_duration_sec=WARN_THROTTLE_S)
 
     # -- inputs -------------------------------------------------------------------------------
-    def _on_torque(self, message, info):
-        frame = message.header.frame_id
-        torque = vector3_values(message.vector)
-        if frame not in ('', self._body_frame, self._inertial_frame):
-            self._reject(f"torque in unknown frame '{frame}' (expected '{self._body_frame}', "
-                         f"'{self._inertial_frame}' or empty) dropped; last good torque kept")
-            return
-        if not all_finite(torque):
-            self._reject(f'non-finite torque {torque} dropped; last good torque kept')
+    def _on_command(self, command_input, message, info):
+        """Read one command on any input, order it (or classify it, in lockstep), apply it."""
+        try:
+            command = command_input.read(message)
+        except CommandRejected as refusal:
+            command_input.rejected += 1
+            command_input.logger.warning(str(refusal), throttle_duration_sec=WARN_THROTTLE_S)
             return
         gate = self._run.gate
-        if gate is not None and 'torque' in gate.inputs:
+        if gate is not None and command_input.topic in gate.inputs:
             # Lockstep: the stamp says which sample the command answers.
-            if gate.classify('torque', nanoseconds_from_stamp(message.header.stamp)) != \
-                    'current':
+            if gate.classify(command_input.topic,
+                             nanoseconds_from_stamp(message.header.stamp)) != 'current':
                 return
-        elif not self._torque_order.admit(info['source_timestamp']):
+        elif not command_input.order.admit(info['source_timestamp']):
             return  # sent before the command in force (a flood's backlog trailing in)
         elif not self._run.paused and self._pacer.real_time_factor:
             # Bring the simulation up to now first, so the command acts from the next step
             # after its arrival: latency at most one integration step.
             self._integrate()
-        self._simulator.set_torque_command(torque, inertial=frame == self._inertial_frame)
+        command_input.apply(command)
         if gate is not None and gate.complete():
             if self._pacer.real_time_factor:
                 self._wake()  # the pace decides when the next sample is due
             else:
                 self._integrate()  # now: the loop's latency is the cycle's whole cost
 
-    def _reject(self, text):
-        self._rejected_commands += 1
-        self.get_logger().warning(text, throttle_duration_sec=WARN_THROTTLE_S)
-
     # -- services -----------------------------------------------------------------------------
     def _on_reset(self, request, response):
         self._simulator.reset()
         self._run.reset()
-        self._torque_order.forget()
+        for command_input in self._inputs:
+            command_input.order.forget()
         self._next_diagnostics_ns = 0
         self._set_pace(self._pacer.real_time_factor)  # also ends a halt's slow report timer
         response.success = True
@@ -303,8 +332,13 @@ class AttitudeNode(Node):
         return response
 
     # -- outputs ------------------------------------------------------------------------------
-    def _publish(self, sample, wall_ns):
+    def _publish_outputs(self, sample):
+        """Publish one sample on every output topic."""
         self._outputs.publish(sample)
+        self._spacecraft_outputs.publish(sample)
+
+    def _publish(self, sample, wall_ns):
+        self._publish_outputs(sample)
         self._last_sample = sample
         if self._run.published(sample.time_ns, wall_ns):
             for answer in self._step_answers:
@@ -327,6 +361,9 @@ class AttitudeNode(Node):
         """Publish the state's status (once per simulated second, and while halted)."""
         simulator = self._simulator
         level, message = 'OK', 'integrating'
+        warning, spacecraft = spacecraft_status(sample, self._wheel_names)
+        if warning:
+            level, message = 'WARN', warning
         if sample.gimbal_lock:
             level, message = 'WARN', 'gimbal lock (pitch +-90 deg)'
         if sample.accuracy_exceeded:
@@ -342,6 +379,7 @@ class AttitudeNode(Node):
             ('gimbal_lock', str(sample.gimbal_lock).lower()),
             ('accuracy_exceeded', str(sample.accuracy_exceeded).lower()),
             ('halted', str(simulator.halted).lower()),
+            *spacecraft,
         ))
 
     def _on_pace_timer(self):
@@ -360,9 +398,9 @@ class AttitudeNode(Node):
             ('real_time_factor_achieved', 'n/a' if achieved is None else f'{achieved:.4g}'),
             ('steps_late', str(pacer.steps_late)),
             ('pace_dropped_s', f'{pacer.dropped_ns * 1e-9:.9f}'),
-            ('torque_commands_rejected', str(self._rejected_commands)),
-            ('torque_commands_stale', str(self._torque_order.stale)),
         ]
+        for command_input in self._inputs:
+            values += command_input.counts()
         if gate is not None:
             if gate.timeouts > self._reported_timeouts and level == 'OK':
                 level, message = 'WARN', 'lockstep timeouts: a controller did not answer'

@@ -19,7 +19,9 @@ with units, range, read-only) and hands them to :class:`DeclaredParameters`, whi
 Numbers are accepted as int or float wherever a double is expected (YAML ``publish_rate: 100``);
 ``ros2 param get`` still shows the type that was given. A parameter without a default is "not
 given" until set; a ``ros2 param dump`` writes it as ``null``, which rcl's YAML parser reads back
-as the string ``'null'``: that means "not given" too, and the parameter stays unset.
+as the string ``'null'``: that means "not given" too, and the parameter stays unset. An array
+whose default is empty (``[]``: "none", e.g. no reaction wheels) reads an empty array given in
+YAML or with ``-p name:=[]`` (rcl passes it on as not set) as the empty array.
 """
 
 from dataclasses import dataclass
@@ -93,7 +95,8 @@ class ParameterSpec:
     description : str
         What it is, with units (shown by ``ros2 param describe``).
     bounds : Range, optional
-        For ``'double'`` and ``'integer'``: the accepted values.
+        For ``'double'`` and ``'integer'``: the accepted values; for ``'doubles'``: the accepted
+        values of each element.
     lengths : tuple of int, optional
         For ``'doubles'``: the accepted counts (empty: any).
     choices : tuple of str, optional
@@ -129,7 +132,7 @@ class ParameterSpec:
         """Return the text ``ros2 param describe`` shows as the constraints."""
         parts = []
         if self.bounds is not None:
-            parts.append(self.bounds.text())
+            parts.append(('each in ' if self.kind == 'doubles' else '') + self.bounds.text())
         if self.lengths:
             parts.append(' or '.join(str(n) for n in self.lengths) + ' values')
         if self.choices:
@@ -146,14 +149,21 @@ class ParameterSpec:
             # Doubles accept YAML integers, and "not given" has no type: both need dynamic
             # typing; the spec checks the type itself.
             dynamic_typing=self.kind in ('double', 'doubles') or self.default is None or
-            self.integers_as_strings)
+            self.integers_as_strings or self._empty_array())
+
+    def _empty_array(self):
+        """Return True for an array whose default is empty ("none"; rclpy infers no type)."""
+        return self.kind in ('doubles', 'strings') and self.default == []
 
     def validate(self, value):
         """
         Return ``value`` in canonical form (floats for numbers, lists for arrays), else raise.
 
-        None (or a dumped ``null``) is accepted only for a parameter without a default.
+        None (or a dumped ``null``) is accepted only for a parameter without a default, and
+        means the empty array for an array whose default is empty.
         """
+        if self._empty_array() and (value is None or is_dumped_null(value)):
+            return []
         if value is None or (self.default is None and is_dumped_null(value)):
             if self.default is not None:
                 raise ParameterError(self.name, 'a value is required')
@@ -195,6 +205,9 @@ class ParameterSpec:
             raise ValueError(f'expected {counts} values, got {len(numbers)}')
         if not all(math.isfinite(v) for v in numbers):
             raise ValueError(f'values must be finite, got {numbers}')
+        for index, number in enumerate(numbers):
+            if self.bounds is not None and not self.bounds.contains(number):
+                raise ValueError(f'value {index} ({number:g}) is outside {self.bounds.text()}')
         return numbers
 
     def _bool(self, value):

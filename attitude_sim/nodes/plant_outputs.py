@@ -8,13 +8,15 @@ object per topic is refilled for every sample: ``publish()`` serialises it at on
 fresh messages would cost more than the rest of a sample.
 """
 
+import math
+
 from attitude_sim.nodes.messages import set_quaternion, set_vector3, stamp_from_nanoseconds
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, JointState, MagneticField
 
 # Reliable, volatile, keep-last 10: what `ros2 bag record`, RViz and PlotJuggler ask by default.
 STATE_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -108,3 +110,104 @@ class DiagnosticsOutput:
         array = DiagnosticArray(status=[status])
         stamp_from_nanoseconds(time_ns, array.header.stamp)
         self._publisher.publish(array)
+
+
+class SpacecraftOutputs:
+    """
+    The per-sample topics of the spacecraft's configured parts (nothing for a free body).
+
+    - with wheels: ``wheels/state`` (``JointState``, ``frame_id`` the body frame: ``name`` the
+      wheel names, ``velocity`` their speeds relative to the body, rad/s, ``effort`` the torque
+      on each after saturation, the speed limit and friction, N m; ``position`` empty: the
+      wheels' angles do not enter the dynamics and are not simulated);
+    - with an orbit: ``orbit/position`` (``PointStamped``, m) and ``orbit/velocity``
+      (``Vector3Stamped``, m/s) in the inertial frame (ECI), and ``attitude/lvlh_quaternion``
+      (``QuaternionStamped``, ``frame_id`` the LVLH frame: the body's orientation relative to
+      LVLH, ``conj(q_LVLH) ⊗ q``);
+    - with the magnetic field: ``environment/magnetic_field`` (``MagneticField``, body frame, T,
+      the true field; covariance 0).
+    """
+
+    def __init__(self, node, sample, wheel_names, frames):
+        inertial_frame, body_frame, lvlh_frame = frames
+        self._topics = []  # (publisher, message, fill(message, sample))
+        if sample.wheel_speeds:
+            wheels = JointState()
+            wheels.header.frame_id = body_frame
+            wheels.name = list(wheel_names)
+            self._add(node, 'wheels/state', wheels, _fill_wheels)
+        if sample.position is not None:
+            position = PointStamped()
+            position.header.frame_id = inertial_frame
+            self._add(node, 'orbit/position', position, _fill_position)
+            velocity = Vector3Stamped()
+            velocity.header.frame_id = inertial_frame
+            self._add(node, 'orbit/velocity', velocity, _fill_velocity)
+            lvlh = QuaternionStamped()
+            lvlh.header.frame_id = lvlh_frame
+            self._add(node, 'attitude/lvlh_quaternion', lvlh, _fill_lvlh)
+        if sample.magnetic_field is not None:
+            field = MagneticField()
+            field.header.frame_id = body_frame
+            self._add(node, 'environment/magnetic_field', field, _fill_field)
+
+    def _add(self, node, topic, message, fill):
+        self._topics.append((create_output_publisher(node, type(message), topic), message, fill))
+
+    def publish(self, sample):
+        """Publish one sample on each of these topics (after the state topics)."""
+        for publisher, message, fill in self._topics:
+            stamp_from_nanoseconds(sample.time_ns, message.header.stamp)
+            fill(message, sample)
+            publisher.publish(message)
+
+
+def _fill_wheels(message, sample):
+    message.velocity = sample.wheel_speeds
+    message.effort = sample.wheel_torques
+
+
+def _fill_position(message, sample):
+    set_vector3(message.point, sample.position)
+
+
+def _fill_velocity(message, sample):
+    set_vector3(message.vector, sample.velocity)
+
+
+def _fill_lvlh(message, sample):
+    set_quaternion(message.quaternion, sample.attitude_lvlh)
+
+
+def _fill_field(message, sample):
+    set_vector3(message.magnetic_field, sample.magnetic_field)
+
+
+def spacecraft_status(sample, wheel_names):
+    """
+    Return ``(warning, values)`` the spacecraft's parts add to the state status.
+
+    ``values``: with wheels ``wheel_momentum_norm_Nms`` (the wheels' share of the angular
+    momentum) and per wheel ``wheel_<name>_speed_rad_s``, ``wheel_<name>_torque_saturated``
+    (the command exceeds ``max_torque``), ``wheel_<name>_speed_limited`` (at ``max_speed``);
+    with magnetorquers ``magnetorquer_<axis>_saturated`` for x, y, z. ``warning``: a sentence
+    when a wheel is at its speed limit (its momentum is saturated), else None.
+    """
+    values, limited = [], []
+    if sample.wheel_speeds:
+        values.append(('wheel_momentum_norm_Nms', repr(math.hypot(*sample.wheel_momentum))))
+        for name, speed, saturated, at_limit in zip(
+                wheel_names, sample.wheel_speeds, sample.wheel_saturated,
+                sample.wheel_speed_limited):
+            values += [(f'wheel_{name}_speed_rad_s', repr(speed)),
+                       (f'wheel_{name}_torque_saturated', str(saturated).lower()),
+                       (f'wheel_{name}_speed_limited', str(at_limit).lower())]
+            if at_limit:
+                limited.append(repr(name))
+    if sample.dipole_saturated is not None:
+        values += [(f'magnetorquer_{axis}_saturated', str(flag).lower())
+                   for axis, flag in zip('xyz', sample.dipole_saturated)]
+    warning = None
+    if limited:
+        warning = f'wheel {", ".join(limited)} at its speed limit (momentum saturated)'
+    return warning, values

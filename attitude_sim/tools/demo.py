@@ -8,13 +8,16 @@ What it does, in order:
 1. records every topic of the graph (:data:`attitude_sim.tools.recorder.DEFAULT_TOPICS`) into
    ``<output-dir>/demo_<date-time>/bag`` (rosbag2, mcap), logged in simulation time;
 2. starts the installed executables as subprocesses (their logs go next to the bag):
-   ``attitude_node`` with the installed ``config/attitude_sim.yaml`` (the 6U CubeSat: tip-off
-   tumble, 2 mN m per axis, 0.5 s torque timeout, 50 Hz samples) overridden to run in
-   **lockstep** as fast as the loop goes (``lockstep:=true real_time_factor:=0.0
-   publish_clock:=true``) and to start paused; ``slew_controller`` (``use_sim_time``) with the
-   same file (its ``/**`` section gives ``inertia`` and ``max_torque``) and the target;
-   ``conversion_node`` (``use_sim_time``) with ``~/quaternion_in:=/attitude/quaternion`` (the
-   demo runs on without it, with a warning, when it is not installed or dies);
+   ``attitude_node`` with the installed ``config/cubesat_adcs.yaml`` (the 12U CubeSat: four
+   reaction wheels on a pyramid, 500 km sun-synchronous orbit with gravity gradient and the
+   geomagnetic field, tip-off tumble, 50 Hz samples) overridden to run in **lockstep** on the
+   wheel commands as fast as the loop goes (``lockstep:=true lockstep_inputs:=[wheels/command]
+   real_time_factor:=0.0 publish_clock:=true``) and to start paused; ``slew_controller``
+   (``use_sim_time``) with the same file (its ``/**`` section gives ``inertia``, ``max_torque``
+   and the wheels, its own section ``actuator: wheels``) and the target, so it commands the
+   wheels from their speeds; ``conversion_node`` (``use_sim_time``) with
+   ``~/quaternion_in:=/attitude/quaternion`` (the demo runs on without it, with a warning, when
+   it is not installed or dies);
 3. once every subscription has matched its publishers, un-pauses the plant, so the bag holds
    the run from t = 0 without a gap. In lockstep the plant waits for the controller's answer to
    each sample: the controller acts on every state at the configuration's own control rate,
@@ -79,16 +82,19 @@ MATCH_MARGIN_S = 1.0
 STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
 STOP_TIMEOUT_S = 5.0
-PLANT_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                '/attitude/imu', '/attitude/angular_momentum', '/diagnostics', '/clock')
+#: The plant configuration the demo runs (installed with the package).
+CONFIG = 'cubesat_adcs.yaml'
 #: Topics that carry one message per sample, by the process publishing them: a stretch is
 #: complete when each has its last one.
 PER_SAMPLE_TOPICS = {
     'attitude_node': ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                      '/attitude/imu', '/attitude/angular_momentum', '/clock'),
-    'slew_controller': ('/torque', '/slew/error'),
+                      '/attitude/imu', '/attitude/angular_momentum', '/clock', '/wheels/state',
+                      '/orbit/position', '/orbit/velocity', '/attitude/lvlh_quaternion',
+                      '/environment/magnetic_field'),
+    'slew_controller': ('/wheels/command', '/slew/error'),
     'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
 }
+PLANT_TOPICS = (*PER_SAMPLE_TOPICS['attitude_node'], '/diagnostics')
 
 
 class SettlingMonitor:
@@ -203,9 +209,10 @@ class Demo:
     # -- processes ----------------------------------------------------------------------------
     def start_processes(self):
         """Start plant, controller and converter; return the names of those started."""
-        params = Path(get_package_share_directory(PACKAGE)) / 'config' / 'attitude_sim.yaml'
+        params = Path(get_package_share_directory(PACKAGE)) / 'config' / CONFIG
         plant = ['-p', f'real_time_factor:={self.options.real_time_factor!r}',
-                 '-p', 'lockstep:=true', '-p', 'publish_clock:=true',
+                 '-p', 'lockstep:=true', '-p', 'lockstep_inputs:=[wheels/command]',
+                 '-p', 'publish_clock:=true',
                  '-p', 'start_paused:=true', '-p', f'sim_time_limit:={STRETCH_S!r}']
         if self.options.publish_rate is not None:
             plant += ['-p', f'publish_rate:={self.options.publish_rate!r}']
@@ -263,10 +270,10 @@ class Demo:
         if not self.recorder.matched(PLANT_TOPICS):
             return False
         if 'slew_controller' in self.processes and not (
-                node.count_publishers('/torque') and
-                'attitude_dynamics' in self._subscribers('/torque') and
-                {'slew_controller'} <= self._subscribers('/attitude/quaternion') and
-                {'slew_controller'} <= self._subscribers('/attitude/body_rates')):
+                node.count_publishers('/wheels/command') and
+                'attitude_dynamics' in self._subscribers('/wheels/command') and
+                all({'slew_controller'} <= self._subscribers(topic) for topic in (
+                    '/attitude/quaternion', '/attitude/body_rates', '/wheels/state'))):
             return False
         if 'conversion_node' in self.processes and \
                 'attitude_converter' not in self._subscribers('/attitude/quaternion'):

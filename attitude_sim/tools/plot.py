@@ -8,10 +8,13 @@ attitude_plot: one PNG of an attitude_sim run from any rosbag2 bag (mcap or sqli
 ``ros2 bag record``) and draws, against the header stamps in seconds:
 
 - the quaternion ``(x, y, z, w)``, the 3-2-1 Euler angles (deg) and the body rates (deg/s),
-- the torque command (mN m, held between commands, as the plant applies it), if recorded,
+- the torque command (mN m, held between commands, as the plant applies it), if recorded, else
+  the wheels' motor torque commands (``wheels/command``, mN m, held likewise), if recorded,
 - ``|H|`` (from ``attitude/angular_momentum``) and the kinetic energy (from the plant's
   ``/diagnostics``, if recorded),
-- the controller's pointing error ``|slew/error|`` (deg, log scale), if recorded.
+- the controller's pointing error ``|slew/error|`` (deg, log scale), if recorded;
+- with reaction wheels (``wheels/state`` in the bag), a row more: each wheel's speed relative
+  to the body (rad/s) and the torque applied to it (mN m, after saturation and friction).
 
 The plant's topics are found by suffix (``<namespace>/attitude/quaternion`` ...): a bag with one
 plant in any namespace needs no option; with several, ``--namespace`` picks one. A bag without
@@ -33,7 +36,7 @@ from rosbags.typesys import get_typestore, Stores
 REQUIRED = ('attitude/quaternion', 'attitude/euler', 'attitude/body_rates',
             'attitude/angular_momentum')
 #: Drawn when present.
-OPTIONAL = ('torque', 'slew/error')
+OPTIONAL = ('torque', 'slew/error', 'wheels/state', 'wheels/command')
 DIAGNOSTICS = '/diagnostics'
 #: Stamps later than this (s) are wall-clock stamps: the axis then starts at the first sample.
 WALL_CLOCK_STAMP_S = 86400.0
@@ -99,6 +102,11 @@ def read_series(bag, namespace=None):
             if name == 'attitude/quaternion':
                 q = message.quaternion
                 rows.append((q.x, q.y, q.z, q.w))
+            elif name == 'wheels/state':
+                rows.append((tuple(message.name), tuple(message.velocity),
+                             tuple(message.effort)))
+            elif name == 'wheels/command':
+                rows.append((tuple(message.name), tuple(message.effort)))
             else:
                 v = message.vector
                 rows.append((v.x, v.y, v.z))
@@ -131,6 +139,20 @@ def _absent(axes, text):
               color='grey')
 
 
+def _draw_wheels(axes, series):
+    """Wheel speeds (rad/s) and applied torques (mN m) per wheel, by the names of the first."""
+    times, rows = series
+    speeds, torques = axes
+    speeds.set_title('reaction wheel speeds relative to the body (rad/s)')
+    torques.set_title('torque applied to each wheel (mN m)')
+    for index, name in enumerate(rows[0][0]):
+        speeds.plot(times, [row[1][index] for row in rows], label=name)
+        torques.plot(times, [row[2][index] * 1e3 for row in rows], label=name)
+    for panel in axes:
+        panel.legend(loc='upper right', fontsize='small')
+        panel.grid(True, alpha=0.3)
+
+
 def plot_bag(bag, output, namespace=None):
     """
     Draw the run in ``bag`` into the PNG ``output``; return the output path.
@@ -145,9 +167,10 @@ def plot_bag(bag, output, namespace=None):
             value[0][:] = [t - offset for t in value[0]]
     degrees = math.degrees(1.0)
 
-    figure = Figure(figsize=(13, 10), layout='constrained')
-    grid = figure.subplots(3, 2, sharex=True)
-    (quaternion, euler), (rates, torque), (energy, error) = grid
+    wheels = series['wheels/state']
+    figure = Figure(figsize=(13, 13 if wheels[0] else 10), layout='constrained')
+    grid = figure.subplots(4 if wheels[0] else 3, 2, sharex=True)
+    (quaternion, euler), (rates, torque), (energy, error) = grid[:3]
     name = '/'.join(Path(bag).resolve().parts[-2:])  # `demo_<date-time>/bag`, not just `bag`
     figure.suptitle(f'{name}: attitude_sim plant {series["namespace"] or "/"}')
     quaternion.set_title('attitude quaternion (body in inertial)')
@@ -159,6 +182,14 @@ def plot_bag(bag, output, namespace=None):
     torque.set_title('torque command, body axes (mN m)')
     if series['torque'][0]:
         _draw(torque, series['torque'], range(3), ('x', 'y', 'z'), 1e3, drawstyle='steps-post')
+    elif series['wheels/command'][0]:
+        torque.set_title('wheel motor torque commands (mN m)')
+        times, rows = series['wheels/command']
+        for index, name in enumerate(rows[0][0]):
+            torque.plot(times, [row[1][index] * 1e3 for row in rows], label=name,
+                        drawstyle='steps-post')
+        torque.legend(loc='upper right', fontsize='small')
+        torque.grid(True, alpha=0.3)
     else:
         _absent(torque, 'no torque commands recorded')
     energy.set_title('angular momentum |H| (N m s) and kinetic energy (J)')
@@ -182,6 +213,8 @@ def plot_bag(bag, output, namespace=None):
         error.grid(True, which='both', alpha=0.3)
     else:
         _absent(error, 'no controller error recorded')
+    if wheels[0]:
+        _draw_wheels(grid[3], wheels)
     label = 'time since first sample (s)' if offset else 'header stamp (s)'
     for axes in grid[-1]:
         axes.set_xlabel(label)

@@ -10,7 +10,9 @@ version 9, as ROS 2 Jazzy writes; ``mcap`` storage by default, ``sqlite3`` on re
 standard ``metadata.yaml``, readable by ``ros2 bag info``/``play``, Foxglove and ``rosbags``.
 
 - Topics: by default every topic of the attitude_sim graph (:data:`DEFAULT_TOPICS`: the plant's
-  outputs, ``torque``, ``slew/error``, the converter's outputs, ``/diagnostics``, ``/clock``).
+  outputs, those of its wheels, orbit and field, the commands ``torque``, ``wheels/command`` and
+  ``magnetorquers/command``, ``slew/error``, the converter's outputs, ``/diagnostics``,
+  ``/clock``).
   Relative names resolve in the recorder node's namespace, as for any node: run it with
   ``--ros-args -r __ns:=/sat1`` to record the plant in ``/sat1``. These topics are subscribed at
   start-up, before their publishers exist, so nothing a plant publishes later is missed; other
@@ -54,7 +56,14 @@ DEFAULT_TOPICS = {
     'attitude/body_rates': 'geometry_msgs/msg/Vector3Stamped',
     'attitude/imu': 'sensor_msgs/msg/Imu',
     'attitude/angular_momentum': 'geometry_msgs/msg/Vector3Stamped',
+    'wheels/state': 'sensor_msgs/msg/JointState',
+    'orbit/position': 'geometry_msgs/msg/PointStamped',
+    'orbit/velocity': 'geometry_msgs/msg/Vector3Stamped',
+    'attitude/lvlh_quaternion': 'geometry_msgs/msg/QuaternionStamped',
+    'environment/magnetic_field': 'sensor_msgs/msg/MagneticField',
     'torque': 'geometry_msgs/msg/Vector3Stamped',
+    'wheels/command': 'sensor_msgs/msg/JointState',
+    'magnetorquers/command': 'geometry_msgs/msg/Vector3Stamped',
     'slew/error': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/euler_out': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/axis_angle_out': 'geometry_msgs/msg/Vector3Stamped',
