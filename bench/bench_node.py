@@ -8,7 +8,9 @@ from a separate process with rclpy:
 
 * as fast as possible (``real_time_factor: 0``, ``/clock``), 1 kHz integration, 100 Hz
   publishing of every topic: achieved real-time factor, against the pure simulator (the same
-  stepping with no ROS) as the baseline in the same run;
+  stepping with no ROS) as the baseline in the same run; once for the free body and once for
+  the spacecraft of ``config/cubesat_adcs.yaml`` (four reaction wheels, gravity gradient, the
+  magnetic field and magnetorquers: every one of its topics published);
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
   wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
@@ -23,9 +25,10 @@ import os
 import subprocess
 import time
 
-from ament_index_python.packages import get_package_prefix
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.plant_parameters import build_config, check_combination, PLANT_PARAMETERS
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -37,14 +40,36 @@ INERTIA = [4.0, 7.0, 9.0]
 COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
           '-p', 'publish_rate:=100.0', '-p', 'integrator:=rk4']
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-TARGETS = {'rtf': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0, 'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0}
+TARGETS = {'rtf': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0, 'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0,
+           'spacecraft_rtf': 40.0}
+# The spacecraft run: the installed example with every part on, at the benchmark's rates.
+SPACECRAFT = ['-p', 'integration_step:=0.001', '-p', 'publish_rate:=100.0',
+              '-p', 'integrator:=rk4']
 
 
-def start_node(*parameters):
+def start_node(*parameters, common=COMMON):
     exe = os.path.join(get_package_prefix('attitude_sim'), 'lib', 'attitude_sim',
                        'attitude_node')
-    return subprocess.Popen([exe, '--ros-args', *COMMON, *parameters],
+    return subprocess.Popen([exe, '--ros-args', *common, *parameters],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def spacecraft_file():
+    """Return the installed ``cubesat_adcs.yaml`` (four wheels, orbit, field, torquers)."""
+    return os.path.join(get_package_share_directory('attitude_sim'), 'config',
+                        'cubesat_adcs.yaml')
+
+
+def spacecraft_config():
+    """Return the simulator configuration the node builds from the spacecraft run's values."""
+    import yaml
+    with open(spacecraft_file()) as stream:
+        given = yaml.safe_load(stream)['/**']['ros__parameters']
+    given.update(integration_step=0.001, publish_rate=100.0, integrator='rk4')
+    values = {spec.name: spec.validate(given.get(spec.name, spec.default))
+              for spec in PLANT_PARAMETERS}
+    check_combination(values)
+    return build_config(values)[0]
 
 
 def cpu_seconds(pid):
@@ -91,8 +116,8 @@ class Probe:
             self.executor.spin_once(timeout_sec=0.01)
 
 
-def pure_simulator_rtf(seconds=2.0):
-    simulator = AttitudeSimulator(SimulatorConfig(
+def pure_simulator_rtf(seconds=2.0, config=None):
+    simulator = AttitudeSimulator(config or SimulatorConfig(
         inertia=Inertia.from_values(INERTIA), initial_quaternion=(0, 0, 0, 1),
         initial_body_rates=(0.3, 0.02, -0.2), integration_step_ns=1_000_000, integrator='rk4',
         publish_rate=100.0))
@@ -101,9 +126,13 @@ def pure_simulator_rtf(seconds=2.0):
     return seconds / (time.perf_counter() - start)
 
 
-def as_fast_as_possible(context, seconds):
-    node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
-                      '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]')
+def as_fast_as_possible(context, seconds, spacecraft=False):
+    if spacecraft:
+        node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
+                          common=['--params-file', spacecraft_file(), *SPACECRAFT])
+    else:
+        node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
+                          '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]')
     probe = Probe(context)
     try:
         probe.wait_for_samples()
@@ -201,6 +230,8 @@ def main(argv=None):
     try:
         baseline = pure_simulator_rtf()
         rtf, gaps, count = as_fast_as_possible(context, args.fast_seconds)
+        spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
+        spacecraft_rtf, _, _ = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
         rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
@@ -212,6 +243,11 @@ def main(argv=None):
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
         ['  samples received by the Python probe / gaps in them', f'{count} / {gaps}', '-',
          '-'],
+        ['pure simulator, 4 wheels + gravity gradient + field + torquers (baseline)',
+         f'{spacecraft_baseline:.0f}', '-', '-'],
+        ['attitude_node, the same spacecraft (cubesat_adcs.yaml), 1 kHz / 100 Hz, all topics',
+         f'{spacecraft_rtf:.0f}', f'>= {TARGETS["spacecraft_rtf"]:.0f}',
+         verdict(spacecraft_rtf >= TARGETS['spacecraft_rtf'])],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',

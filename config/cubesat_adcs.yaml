@@ -71,7 +71,7 @@
     magnetorquer_max_dipole: [0.2, 0.2, 0.2]    # A m^2 per body axis
     residual_dipole: [0.002, -0.001, 0.0015]    # A m^2, body axes
     bdot_gain: 2.0e5                            # bdot_controller: A m^2 s/T
-/slew_controller:
+/**/slew_controller:                            # in any namespace
   ros__parameters:
     actuator: wheels                            # command wheels/command from wheels/state
     # rad/s: the wheels' friction (~1e-5 N m on the body once the speeds are no longer

@@ -20,6 +20,7 @@ import time
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from std_srvs.srv import SetBool
 
 ROOT = Path(__file__).resolve().parents[1]
 EXECUTABLES = ROOT / 'install' / 'attitude_sim' / 'lib' / 'attitude_sim'
@@ -131,3 +132,31 @@ def stop(process, sig=signal.SIGINT, timeout_s=DEADLINE_S):
         out, err = process.communicate()
         raise AssertionError(f'process did not stop on {sig!r}: {err}')
     return process.returncode, out, err
+
+
+def run_installed_loop(processes, namespace, topics, ready, done, what, margin_s=0.0):
+    """
+    Collect ``topics`` from started executables (a paused plant and its controllers).
+
+    Once the plant's ``~/pause`` answers, ``ready(probe)`` holds and the probe's subscriptions
+    have their publishers, waits ``margin_s`` (wall s), un-pauses the plant in ``namespace`` and
+    spins until ``done(collector)``; then stops every process and asserts each exited cleanly.
+    Returns the :class:`Collector`.
+    """
+    try:
+        with ros_context() as (context, executor):
+            probe = rclpy.create_node('probe', context=context)
+            executor.add_node(probe)
+            got = Collector(probe, topics)
+            pause = probe.create_client(SetBool, f'{namespace}/attitude_dynamics/pause')
+            spin_until(executor, lambda: pause.service_is_ready() and ready(probe) and
+                       all(s.get_publisher_count() > 0 for s in probe.subscriptions),
+                       DEADLINE_S, 'plant and controllers')
+            time.sleep(margin_s)
+            pause.call_async(SetBool.Request(data=False))
+            spin_until(executor, lambda: done(got), DEADLINE_S, what)
+    finally:
+        results = [stop(process) for process in processes]
+    for returncode, _, err in results:
+        assert_clean_exit(returncode, err)
+    return got

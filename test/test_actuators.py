@@ -119,7 +119,7 @@ def wheel_script(k):
 
 
 def wheel_truth(samples):
-    """The pure simulator fed wheel_script's commands at each sample."""
+    """Return the samples of the pure simulator fed wheel_script's commands."""
     simulator = pure_simulator(wheels=WHEELS, initial_wheel_speeds=tuple(SPEEDS))
     truth = simulator.advance(0)
     held = [0.0] * 4

@@ -60,6 +60,17 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
     (['-p', 'initial_body_rates:=[3000.0, 2000.0, 1000.0]'],
      "parameter 'initial_body_rates': initial body rates |w| = 3741.66 rad/s cannot be "
      'integrated with rk4 at 0.001 s'),
+    (['-p', 'gravity_gradient:=true'],
+     "attitude_node: parameter 'gravity_gradient': needs an orbit (orbit_altitude > 0)"),
+    (['-p', 'wheel_names:=[a, b]', '-p', 'wheel_axes:=[0.0, 0.0, 1.0]'],
+     "parameter 'wheel_axes': 3 values for 2 wheels (wheel_names); give 3 per wheel"),
+    (['-p', 'lockstep_inputs:=[wheels/command]'],
+     "parameter 'lockstep_inputs': wheels/command not configured (no wheels)"),
+    (['-p', 'wheel_names:=[a]', '-p', 'wheel_axes:=[0.0, 0.0, 1.0]', '-p', 'wheel_inertia:=[1e-4]',
+      '-p', 'wheel_max_torque:=[0.01]', '-p', 'wheel_max_speed:=[100.0]',
+      '-p', 'initial_wheel_speeds:=[200.0]'],
+     "parameter 'initial_wheel_speeds': initial speed 200 rad/s of wheel 0 exceeds its "
+     'max_speed 100 rad/s'),
 ])
 def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
     process = start_executable('attitude_node', *arguments)

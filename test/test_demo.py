@@ -3,6 +3,8 @@
 """
 The main job end to end: ``attitude_demo`` as installed, its bag and plot; the launch file.
 
+The demo slews the 12U CubeSat of ``config/cubesat_adcs.yaml`` with its reaction wheels.
+
 The demo runs twice (module fixture) as a user runs it, a subprocess of the installed console
 script; its bags are then checked with ``rosbags`` -- every sample answered, no gap, the two runs
 bit-identical -- and its final attitude against the target with scipy's ``Rotation``
@@ -28,9 +30,12 @@ RUN_LIMIT_S = 240.0  # the demo's own wall limit is 50 s; this only catches a ha
 TARGET_DEG = (30.0, -20.0, 60.0)  # the demo's default (roll, pitch, yaw)
 PERIOD_NS = 20_000_000  # the configuration's 50 Hz
 SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rates',
-                 '/attitude/imu', '/attitude/angular_momentum', '/clock')
-# What the plant and the controller publish; with the converter's outputs, all deterministic.
-DETERMINISTIC_TOPICS = (*SAMPLE_TOPICS, '/torque', '/slew/error',
+                 '/attitude/imu', '/attitude/angular_momentum', '/clock', '/wheels/state',
+                 '/orbit/position', '/orbit/velocity', '/attitude/lvlh_quaternion',
+                 '/environment/magnetic_field')
+# What the plant and the controller (on the wheels) publish; with the converter's outputs, all
+# deterministic.
+DETERMINISTIC_TOPICS = (*SAMPLE_TOPICS, '/wheels/command', '/slew/error',
                         '/attitude_converter/euler_out', '/attitude_converter/axis_angle_out')
 LAUNCH_FILE = ROOT / 'launch' / 'attitude_sim.launch.py'
 
@@ -70,6 +75,9 @@ def test_demo_settles_and_says_where_everything_is(demos):
         assert f'bag:  {run_dir / "bag"}' in report and f'plot: {run_dir / "plot.png"}' in report
         png = (run_dir / 'plot.png').read_bytes()
         assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 50_000
+        # With the wheels' row of panels (speeds, applied torques).
+        assert (int.from_bytes(png[16:20], 'big'), int.from_bytes(png[20:24], 'big')) == \
+            (1300, 1300)
 
 
 def test_demo_bag_holds_every_sample_answered_without_a_gap(demos):
@@ -120,6 +128,10 @@ def test_demo_final_attitude_is_the_target_within_a_tenth_of_a_degree(demos):
         < 0.1
     rates = messages['/attitude/body_rates'][-1][1].vector
     assert math.degrees(math.hypot(rates.x, rates.y, rates.z)) < 0.01
+    # The wheels did it: nothing used the torque input, and the wheels left their bias.
+    assert '/torque' not in messages
+    speeds = messages['/wheels/state'][-1][1].velocity
+    assert max(abs(v - w) for v, w in zip(speeds, (100.0, -100.0, 100.0, -100.0))) > 50.0
 
 
 def test_last_sample_index_follows_the_plant_grid():

@@ -7,8 +7,6 @@ The truth is the pure simulator fed the same commands at the same samples (and, 
 the ROS-free control law): in lockstep the node's trajectory must equal it to the bit.
 """
 
-import time
-
 from attitude_sim.core.control import SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
@@ -19,8 +17,8 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ros_context, spin_until,
-                         stamp_ns, start_executable, status_values, statuses, stop)
+from ros_harness import (Collector, DEADLINE_S, ros_context, run_installed_loop, spin_until,
+                         stamp_ns, start_executable, status_values, statuses)
 from std_srvs.srv import SetBool, Trigger
 
 MOMENTS = [0.185, 0.144, 0.061]
@@ -302,28 +300,15 @@ def test_installed_plant_and_controller_close_the_loop_in_lockstep():
         '-p', f'target_euler_321:={TARGET_321}', '-p', 'use_sim_time:=true',
         *(a for k, v in GAINS.items() for a in ('-p', f'{k}:={v}')))
     quaternions, torques = f'{ns}/attitude/quaternion', f'{ns}/torque'
-    try:
-        with ros_context() as (context, executor):
-            probe = rclpy.create_node('probe', context=context)
-            executor.add_node(probe)
-            got = Collector(probe, {quaternions: QuaternionStamped, torques: Vector3Stamped})
-            pause = probe.create_client(SetBool, f'{ns}/attitude_dynamics/pause')
-            spin_until(executor, lambda: pause.service_is_ready() and
-                       probe.count_subscribers(quaternions) >= 2 and
-                       probe.count_subscribers(torques) >= 2 and
-                       all(s.get_publisher_count() > 0 for s in probe.subscriptions),
-                       DEADLINE_S, 'plant and controller')
-            # This probe's readers matched; the writers' side of those matches (the
-            # controller's torque writer to this probe) completes a moment later, unobservable
-            # from here: without a margin the probe may miss the first answers.
-            time.sleep(1.0)
-            pause.call_async(SetBool.Request(data=False))
-            spin_until(executor, lambda: len({stamp_ns(m) for m in got.messages[torques]})
-                       >= samples, DEADLINE_S, f'{samples} answered samples')
-    finally:
-        results = [stop(process) for process in (plant, controller)]
-    for returncode, _, err in results:
-        assert_clean_exit(returncode, err)
+    # The probe's readers matched; the writers' side of those matches (the controller's torque
+    # writer to this probe) completes a moment later, unobservable from here: without a margin
+    # the probe may miss the first answers.
+    got = run_installed_loop(
+        (plant, controller), ns, {quaternions: QuaternionStamped, torques: Vector3Stamped},
+        lambda probe: probe.count_subscribers(quaternions) >= 2 and
+        probe.count_subscribers(torques) >= 2,
+        lambda got: len({stamp_ns(m) for m in got.messages[torques]}) >= samples,
+        f'{samples} answered samples', margin_s=1.0)
     truth = closed_loop_truth(rate, samples)
     answers = unique_by_stamp(got.messages[torques], vector)
     states = unique_by_stamp(got.messages[quaternions], quaternion)

@@ -15,6 +15,7 @@ from attitude_sim.nodes.attitude_node import AttitudeNode
 from attitude_sim.tools import plot
 from attitude_sim.tools.recorder import BagRecorder
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
@@ -160,6 +161,11 @@ def write_bag(path, topics, storage=StoragePlugin.MCAP, samples=20):
                 elif msgtype.endswith('Vector3Stamped'):
                     message = kind(header=header, vector=TYPESTORE.types[
                         'geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.05))
+                elif msgtype.endswith('JointState'):
+                    message = kind(header=header, name=['rw1', 'rw2'],
+                                   position=np.array([], dtype=float),
+                                   velocity=np.array([float(k), -float(k)]),
+                                   effort=np.array([0.001, -0.001]))
                 else:
                     message = kind(data='hello')
                 writer.write(connection, stamp, TYPESTORE.serialize_cdr(message, msgtype))
@@ -177,6 +183,21 @@ def test_plot_finds_a_namespaced_plant_in_an_sqlite3_bag(tmp_path, capsys):
     assert plot.main([str(bag)]) == 0  # default output: BAG.png next to the bag
     assert capsys.readouterr().out.strip() == str(tmp_path / 'sat1.png')
     assert (tmp_path / 'sat1.png').stat().st_size > 20_000
+
+
+def test_plot_adds_the_wheels_when_the_bag_has_them(tmp_path):
+    bag = tmp_path / 'wheels'
+    write_bag(bag, {**plant_topics(''), '/wheels/state': 'sensor_msgs/msg/JointState',
+                    '/wheels/command': 'sensor_msgs/msg/JointState'})
+    series = plot.read_series(bag)
+    names, speeds, torques = series['wheels/state'][1][3]
+    assert names == ('rw1', 'rw2') and speeds == (3.0, -3.0) and torques == (0.001, -0.001)
+    assert series['wheels/command'][1][3] == (('rw1', 'rw2'), (0.001, -0.001))
+    output = plot.plot_bag(bag, tmp_path / 'wheels.png')
+    data = output.read_bytes()
+    # A fourth row of panels: speeds and applied torques.
+    assert (int.from_bytes(data[16:20], 'big'), int.from_bytes(data[20:24], 'big')) == \
+        (1300, 1300)
 
 
 def test_plot_refuses_a_bag_without_the_plant_topics_with_one_message_and_status_2(

@@ -130,7 +130,7 @@ def test_applied_torques_by_hand():
     torques, limited, body = wheels.applied_torques((10.0, -100.0), (0.2, -0.01))
     # Wheel 0: 0.05 (clipped) - 0.001 * 10 - 0.002; wheel 1 at -limit, speeding it further:
     # no motor torque, friction only (+0.1 + 0.002).
-    assert torques == [pytest.approx(0.038), pytest.approx(0.102)] and limited == [False, True]
+    assert torques == (pytest.approx(0.038), pytest.approx(0.102)) and limited == (False, True)
     np.testing.assert_allclose(body, (-0.102, 0.0, -0.038))
     assert wheels.saturated((0.2, -0.01)) == (True, False)
     np.testing.assert_allclose(wheels.free_inertia, np.diag([0.1, 0.0, 0.1]))

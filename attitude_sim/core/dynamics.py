@@ -344,6 +344,11 @@ class AttitudeModel:
             self._slices.append((effector, start, start + effector.size))
             start += effector.size
         self.size = start
+        # The calls of every evaluation, bound once (attribute look-ups cost as much as the
+        # arithmetic of a term).
+        self._torque_calls = tuple(term.torque for term in self.torques)
+        self._effector_calls = tuple((effector.momentum, effector.exchange, effector.rates,
+                                      start, stop) for effector, start, stop in self._slices)
 
     def with_torques(self, *torques):
         """Return the same model with more torque terms (the effectors are shared)."""
@@ -371,32 +376,32 @@ class AttitudeModel:
         """
         qx, qy, qz, qw, wx, wy, wz = state[:7]
         mx, my, mz = inputs.torque
-        for term in self.torques:
-            tx, ty, tz = term.torque(t, state, inputs)
+        for torque in self._torque_calls:
+            tx, ty, tz = torque(t, state, inputs)
             mx += tx
             my += ty
             mz += tz
         hx, hy, hz = symmetric_product(self._inertia_elements, wx, wy, wz)
-        if self._slices:
-            exchanges = []
-            for effector, start, stop in self._slices:
+        if self._effector_calls:
+            exchanges = ()
+            for momentum, exchange, rates, start, stop in self._effector_calls:
                 own = state[start:stop]
-                ehx, ehy, ehz = effector.momentum(own)
-                etx, ety, etz, detail = effector.exchange(t, own, inputs)
+                ehx, ehy, ehz = momentum(own)
+                etx, ety, etz, detail = exchange(t, own, inputs)
                 hx += ehx
                 hy += ehy
                 hz += ehz
                 mx += etx
                 my += ety
                 mz += etz
-                exchanges.append((effector, own, detail))
+                exchanges += ((rates, own, detail),)
         ax, ay, az = symmetric_product(self._rate_inverse_elements, mx - (wy * hz - wz * hy),
                                        my - (wz * hx - wx * hz), mz - (wx * hy - wy * hx))
         derivative = multiply_kernel(MATH, qx, qy, qz, qw, 0.5 * wx, 0.5 * wy, 0.5 * wz,
                                      0.0) + (ax, ay, az)
-        if self._slices:
-            for effector, own, detail in exchanges:
-                derivative += effector.rates(own, detail, ax, ay, az)
+        if self._effector_calls:
+            for rates, own, detail in exchanges:
+                derivative += rates(own, detail, ax, ay, az)
         return derivative
 
     # -- invariants: one state (a tuple of floats) or a batch (an (N, size) array) --------------

@@ -111,6 +111,8 @@ class CircularOrbit:
         self._lvlh_in_orbit = tuple(rotation_matrix_to_quaternion(_LVLH_IN_ORBIT_FRAME).tolist())
         self._cached_time = None
         self._cached_angle = (1.0, 0.0)
+        self._direction_time = None
+        self._direction = (1.0, 0.0, 0.0)
 
     @classmethod
     def from_altitude(cls, altitude, inclination=0.0, raan=0.0, argument_of_latitude=0.0,
@@ -132,9 +134,13 @@ class CircularOrbit:
 
     def direction(self, t):
         """Return ``r_hat(t) = cos u P + sin u Q``, the unit position in ECI."""
-        c, s = self._cos_sin(t)
-        (px, py, pz), (qx, qy, qz) = self._p, self._q
-        return c * px + s * qx, c * py + s * qy, c * pz + s * qz
+        # Kept for the stage times a step shares, as the angle is (one call fewer per term).
+        if t != self._direction_time:
+            c, s = self._cos_sin(t)
+            (px, py, pz), (qx, qy, qz) = self._p, self._q
+            self._direction = c * px + s * qx, c * py + s * qy, c * pz + s * qz
+            self._direction_time = t
+        return self._direction
 
     def position(self, t):
         """Return ``r r_hat(t)``, m, ECI."""

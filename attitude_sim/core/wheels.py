@@ -89,6 +89,80 @@ class ReactionWheel:
             object.__setattr__(self, name, value)
 
 
+# Code generation: the array's per-evaluation kernels are written once per array as straight-line
+# Python with each wheel's constants in it (as the integrators write their steps): loops over
+# the wheels and the unpacking of per-wheel rows cost more than the arithmetic in CPython. Each
+# formula is written here once, as the template its wheels' lines are made from.
+
+# The torque on wheel i (N m about g_i) from its speed s_i and command c_i: the motor torque m_i
+# is the command clipped to +-max_torque, cut (x_i) where it would speed the wheel beyond
+# max_speed; friction f_i = -viscous s_i - coulomb sign(s_i); u_i = m_i + f_i.
+_WHEEL_TORQUE = (
+    'm{i} = {limit!r} if c{i} > {limit!r} else {low!r} if c{i} < {low!r} else c{i}',
+    'x{i} = m{i} * s{i} > 0.0 and (s{i} >= {top!r} or s{i} <= {bottom!r})',
+    'f{i} = {drag!r} * s{i} - ({coulomb!r} if s{i} > 0.0 else {negative_coulomb!r} '
+    'if s{i} < 0.0 else 0.0)',
+    'u{i} = f{i} if x{i} else m{i} + f{i}',
+)
+
+
+def _names(prefix, count):
+    return ', '.join('%s%d' % (prefix, i) for i in range(count))
+
+
+def _compile(source, name):
+    namespace = {}
+    exec(compile(source, '<wheel %s>' % name, 'exec'), namespace)  # noqa: S102 - our template
+    return namespace[name]
+
+
+def _momentum_kernel(axes, spins):
+    """Make ``momentum(speeds) -> (hx, hy, hz)``: ``sum (J_i W_i) g_i``, wheel by wheel."""
+    count = len(axes)
+    components = ['0.0 + ' + ' + '.join('(%r * s%d) * %r' % (spin, i, axis[k])
+                                        for i, (axis, spin) in enumerate(zip(axes, spins)))
+                  for k in range(3)]
+    return _compile('def momentum(speeds):\n    %s, = speeds\n    return (%s)\n'
+                    % (_names('s', count), ', '.join(components)), 'momentum')
+
+
+def _torque_lines(wheels, axes):
+    """Write the lines of every wheel's ``u_i`` and the body's ``-sum u_i g_i`` (``tx``...)."""
+    lines = []
+    for i, wheel in enumerate(wheels):
+        lines += [line.format(i=i, limit=wheel.max_torque, low=-wheel.max_torque,
+                              top=wheel.max_speed, bottom=-wheel.max_speed,
+                              drag=-wheel.viscous_friction, coulomb=wheel.coulomb_friction,
+                              negative_coulomb=-wheel.coulomb_friction)
+                  for line in _WHEEL_TORQUE]
+    for k, name in enumerate(('tx', 'ty', 'tz')):
+        terms = ' - '.join('u%d * %r' % (i, axis[k]) for i, axis in enumerate(axes))
+        lines.append('%s = 0.0 - %s' % (name, terms))
+    return lines
+
+
+def _torque_kernels(wheels, axes):
+    """Make ``exchange(t, speeds, inputs)`` and ``applied_torques(speeds, commands)``."""
+    count = len(wheels)
+    body = '\n'.join('    ' + line for line in _torque_lines(wheels, axes))
+    unpack = '    %s, = speeds\n    %s, = commands\n' % (_names('s', count), _names('c', count))
+    exchange = _compile(
+        'def exchange(t, speeds, inputs):\n    commands = inputs.wheel_torques\n%s%s\n'
+        '    return tx, ty, tz, (%s,)\n' % (unpack, body, _names('u', count)), 'exchange')
+    applied = _compile(
+        'def applied_torques(speeds, commands):\n%s%s\n    return (%s,), (%s,), (tx, ty, tz)\n'
+        % (unpack, body, _names('u', count), _names('x', count)), 'applied_torques')
+    return exchange, applied
+
+
+def _rates_kernel(axes, spins):
+    """Make ``rates(speeds, torques, ax, ay, az)``: ``dW_i/dt = u_i / J_i - g_i·dw/dt``."""
+    terms = ['u%d * %r - (%r * ax + %r * ay + %r * az)' % ((i, 1.0 / spin) + axis)
+             for i, (axis, spin) in enumerate(zip(axes, spins))]
+    return _compile('def rates(speeds, torques, ax, ay, az):\n    %s, = torques\n'
+                    '    return (%s,)\n' % (_names('u', len(axes)), ', '.join(terms)), 'rates')
+
+
 class WheelArray:
     """
     The geometry of a wheel array: spin axes and inertias, momentum and torque allocation.
@@ -115,6 +189,9 @@ class WheelArray:
     free_inertia : ndarray, shape (3, 3)
         ``sum J_i g_i g_i^T``, kg m^2: the part of the spacecraft's inertia that turns relative
         to the body.
+    momentum : callable
+        ``momentum(speeds) -> (hx, hy, hz)``: ``h = sum J_i W_i g_i``, N m s, body axes, from
+        the speeds ``W_i`` relative to the body (rad/s; floats or numpy columns).
 
     """
 
@@ -135,14 +212,7 @@ class WheelArray:
                                  for axis, spin in zip(self.axes, self.spin_inertias)),
                                 np.zeros((3, 3)))
         self._allocation = np.linalg.pinv(self.axis_matrix)  # (N, 3)
-
-    def momentum(self, speeds):
-        """Return ``h = sum J_i W_i g_i``, N m s, body axes (floats or numpy columns)."""
-        hx = hy = hz = 0.0
-        for (gx, gy, gz), spin, speed in zip(self.axes, self.spin_inertias, speeds):
-            along = spin * speed
-            hx, hy, hz = hx + along * gx, hy + along * gy, hz + along * gz
-        return hx, hy, hz
+        self.momentum = _momentum_kernel(self.axes, self.spin_inertias)
 
     def motor_torques(self, body_torque):
         """
@@ -168,6 +238,19 @@ class ReactionWheels(WheelArray):
     ----------
     wheels : sequence of ReactionWheel
 
+    Attributes
+    ----------
+    applied_torques : callable
+        ``applied_torques(speeds, commands) -> (torques, speed_limited, body_torque)``: the
+        torque on each wheel ``u_i = m_i + f_i`` (N m about ``g_i``) from the speeds ``W_i``
+        (rad/s) and the commanded motor torques ``c_i`` (N m), whether the speed limit cut the
+        motor torque (per wheel), and ``-sum u_i g_i`` (N m, body axes: what the body feels).
+    exchange : callable
+        ``exchange(t, speeds, inputs) -> (tx, ty, tz, torques)``: the same for the held
+        ``inputs.wheel_torques``, for the model.
+    rates : callable
+        ``rates(speeds, torques, ax, ay, az)``: ``dW_i/dt = u_i / J_i - g_i·dw/dt``, rad/s^2.
+
     """
 
     def __init__(self, wheels):
@@ -176,47 +259,10 @@ class ReactionWheels(WheelArray):
             raise ValueError('a reaction wheel array needs at least one wheel')
         super().__init__([wheel.axis for wheel in self.wheels],
                          [wheel.spin_inertia for wheel in self.wheels])
-        # One flat row per wheel: full unpacking in the loops below (a starred target would
-        # build a list per wheel per evaluation).
-        self._rows = tuple(
-            wheel.axis + (wheel.spin_inertia, 1.0 / wheel.spin_inertia, wheel.max_torque,
-                          wheel.max_speed, wheel.viscous_friction, wheel.coulomb_friction)
-            for wheel in self.wheels)
-
-    def applied_torques(self, speeds, commands):
-        """
-        Return the torque on each wheel ``u_i = m_i + f_i`` and where the speed limit cut it.
-
-        Parameters
-        ----------
-        speeds : sequence of float
-            ``W_i``, rad/s.
-        commands : sequence of float
-            Commanded motor torques ``c_i``, N m.
-
-        Returns
-        -------
-        torques : list of float
-            ``u_i``, N m, about ``g_i``.
-        speed_limited : list of bool
-            The motor torque was cut at the speed limit.
-        body_torque : tuple of 3 float
-            ``-sum u_i g_i``, N m, body axes: what the body feels.
-
-        """
-        torques, speed_limited = [], []
-        tx = ty = tz = 0.0
-        for (gx, gy, gz, _, _, limit, top, viscous, coulomb), speed, command in zip(
-                self._rows, speeds, commands):
-            motor = limit if command > limit else -limit if command < -limit else command
-            cut = motor * speed > 0.0 and (speed >= top or speed <= -top)
-            friction = -viscous * speed - (
-                coulomb if speed > 0.0 else -coulomb if speed < 0.0 else 0.0)
-            torque = friction if cut else motor + friction
-            torques.append(torque)
-            speed_limited.append(cut)
-            tx, ty, tz = tx - torque * gx, ty - torque * gy, tz - torque * gz
-        return torques, speed_limited, (tx, ty, tz)
+        # Every formula of the array with the array's axes (the wheels' own, normalised once
+        # more, may differ from them in the last bit).
+        self.exchange, self.applied_torques = _torque_kernels(self.wheels, self.axes)
+        self.rates = _rates_kernel(self.axes, self.spin_inertias)
 
     def saturated(self, commands):
         """Return, per wheel, whether ``|c_i| > max_torque``."""
@@ -227,21 +273,9 @@ class ReactionWheels(WheelArray):
         """Return the wheels' kinetic-energy share ``sum J_i W_i (g_i·w + W_i / 2)``, J."""
         wx, wy, wz = w
         energy = 0.0
-        for (gx, gy, gz, spin, _, _, _, _, _), speed in zip(self._rows, speeds):
+        for (gx, gy, gz), spin, speed in zip(self.axes, self.spin_inertias, speeds):
             energy = energy + spin * speed * (gx * wx + gy * wy + gz * wz + 0.5 * speed)
         return energy
-
-    def exchange(self, t, speeds, inputs):
-        """Return the torque on the body ``-sum u_i g_i`` (N m) and the ``u_i``."""
-        torques, _, (tx, ty, tz) = self.applied_torques(speeds, inputs.wheel_torques)
-        return tx, ty, tz, torques
-
-    def rates(self, speeds, torques, ax, ay, az):
-        """Return ``dW_i/dt = u_i / J_i - g_i·dw/dt``, rad/s^2."""
-        rates = []
-        for (gx, gy, gz, _, inverse, _, _, _, _), torque in zip(self._rows, torques):
-            rates.append(torque * inverse - (gx * ax + gy * ay + gz * az))
-        return tuple(rates)
 
     def __repr__(self):
         """Return ``ReactionWheels((ReactionWheel(...), ...))``."""

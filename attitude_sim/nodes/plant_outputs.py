@@ -156,8 +156,11 @@ class SpacecraftOutputs:
 
     def publish(self, sample):
         """Publish one sample on each of these topics (after the state topics)."""
+        if not self._topics:
+            return
+        stamp = stamp_from_nanoseconds(sample.time_ns)
         for publisher, message, fill in self._topics:
-            stamp_from_nanoseconds(sample.time_ns, message.header.stamp)
+            message.header.stamp = stamp
             fill(message, sample)
             publisher.publish(message)
 

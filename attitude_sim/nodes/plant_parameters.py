@@ -264,6 +264,7 @@ def per_wheel(values, name, count):
     it has one. Raises :class:`ParameterError` for any other length.
     """
     given, empty = values[name], PER_WHEEL[name]
+    wheels = f'{count} wheel' + 's' * (count != 1)
     if len(given) == count:
         return list(given)
     if len(given) == 1 and count:
@@ -276,7 +277,7 @@ def per_wheel(values, name, count):
     accepted = f'{count} (one per wheel) or 1 (for all)'
     if empty is not None:
         accepted += ', or none'
-    raise ParameterError(name, f'{len(given)} values for {count} wheels (wheel_names); give '
+    raise ParameterError(name, f'{len(given)} values for {wheels} (wheel_names); give '
                          f'{accepted}')
 
 
@@ -285,7 +286,7 @@ def check_wheels(values, arrays):
     count = len(values['wheel_names'])
     if len(values['wheel_axes']) != 3 * count:
         raise ParameterError('wheel_axes', f'{len(values["wheel_axes"])} values for {count} '
-                             f'wheels (wheel_names); give 3 per wheel')
+                             f'wheel{"s" * (count != 1)} (wheel_names); give 3 per wheel')
     for name in arrays:
         per_wheel(values, name, count)
 
