@@ -288,3 +288,17 @@ def test_wheel_mode_gives_the_documented_second_order_response():
     plain = SlewController(moments, (0.0, 0.0, 0.0, 1.0), wn, 1.0)
     gains = np.diag(plain._kp) / np.diag(controller._kp)
     np.testing.assert_allclose(gains, 1.5)
+
+
+def test_a_run_time_target_change_starts_a_new_slew():
+    # The change reaches the law once (it once also went to a second callback that took the
+    # parameter list for a dict and raised).
+    with ros_context() as (context, _):
+        node = SlewControllerNode(context=context, parameter_overrides=[
+            Parameter('inertia', value=DIAGONAL)])
+        (result,) = node.set_parameters([Parameter('target_euler_321', value=[0.1, -0.2, 0.3])])
+        assert result.successful, result.reason
+        assert angle_deg(node._law.target_quaternion, quaternion_321(0.1, -0.2, 0.3)) < 1e-9
+        (result,) = node.set_parameters([Parameter('natural_frequency', value=0.4)])
+        kp, _ = pd_gains(DIAGONAL, 0.4, 1.0)
+        assert result.successful and np.array_equal(node._law._kp, kp)
