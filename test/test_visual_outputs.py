@@ -5,8 +5,8 @@
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.scene import equivalent_box
 from attitude_sim.nodes.parameters import ParameterError
-from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PLANT_TOPICS, published_topics,
-                                             TF_AVAILABLE)
+from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PART_TOPICS, PLANT_TOPICS,
+                                             published_topics, TF_AVAILABLE)
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
@@ -63,9 +63,11 @@ def test_every_output_is_published_from_the_table_with_one_stamp_per_sample():
             got.messages[t] and stamp_ns(got.messages[t][-1]) >= last
             for t in ('attitude/quaternion', 'attitude/angular_momentum')),
             DEADLINE_S, 'the states the markers show')
-        # The node's publishers are the table's topics and types (/tf_static: no mounts yet).
+        # The node's publishers are the table's topics and types (/tf_static: no mounts yet;
+        # a free body has none of the spacecraft parts' topics).
         expected = {'/' + t if not t.startswith('/') else t: kind
-                    for t, kind in published_topics().items() if t != '/tf_static'}
+                    for t, kind in published_topics().items()
+                    if t != '/tf_static' and t not in PART_TOPICS}
         assert published_by(node) == expected
         executor.remove_node(node)
         node.destroy_node()

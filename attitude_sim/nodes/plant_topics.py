@@ -22,15 +22,17 @@ class PlantTopic(NamedTuple):
     ----------
     output : str or None
         Its name in the ``outputs`` parameter; None for the topics ``outputs`` does not govern
-        (``/diagnostics`` always, ``/clock`` with ``publish_clock``).
+        (``/diagnostics`` always, ``/clock`` with ``publish_clock``, the spacecraft's parts when
+        they are configured).
     topic : str
         Topic name, relative to the node's namespace unless absolute.
     type_name : str
         ``pkg/msg/Type``.
     frame : str
         What ``header.frame_id`` holds: ``'inertial'`` (``inertial_frame_id``), ``'body'``
-        (``body_frame_id``) or ``''`` (no frame). For ``attitude/markers`` the frame of every
-        marker; for TF the parent frame of the transforms.
+        (``body_frame_id``), ``'lvlh'`` (``lvlh_frame_id``) or ``''`` (no frame). For
+        ``attitude/markers`` the frame of every marker; for TF the parent frame of the
+        transforms.
 
     """
 
@@ -53,11 +55,20 @@ PLANT_TOPICS = (
     PlantTopic('markers', 'attitude/markers', 'visualization_msgs/msg/MarkerArray', 'inertial'),
     PlantTopic('tf', '/tf', 'tf2_msgs/msg/TFMessage', 'inertial'),
     PlantTopic('tf', '/tf_static', 'tf2_msgs/msg/TFMessage', 'body'),
+    # The spacecraft's parts, published when they are configured (wheels, an orbit, the field).
+    PlantTopic(None, 'wheels/state', 'sensor_msgs/msg/JointState', 'body'),
+    PlantTopic(None, 'orbit/position', 'geometry_msgs/msg/PointStamped', 'inertial'),
+    PlantTopic(None, 'orbit/velocity', 'geometry_msgs/msg/Vector3Stamped', 'inertial'),
+    PlantTopic(None, 'attitude/lvlh_quaternion', 'geometry_msgs/msg/QuaternionStamped', 'lvlh'),
+    PlantTopic(None, 'environment/magnetic_field', 'sensor_msgs/msg/MagneticField', 'body'),
     PlantTopic(None, '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', ''),
     PlantTopic(None, '/clock', 'rosgraph_msgs/msg/Clock', ''),
 )
 #: The values the ``outputs`` parameter accepts, in table order (its default: all of them).
 OUTPUT_NAMES = tuple(dict.fromkeys(t.output for t in PLANT_TOPICS if t.output))
+#: The topics of the spacecraft's parts: published only when the part is configured.
+PART_TOPICS = ('wheels/state', 'orbit/position', 'orbit/velocity', 'attitude/lvlh_quaternion',
+               'environment/magnetic_field')
 #: The outputs attitude_node had before the visual ones (one message per sample each).
 STATE_OUTPUTS = ('quaternion', 'euler', 'body_rates', 'imu', 'angular_momentum')
 #: TF needs ``tf2_msgs``, part of every ROS 2 install but not of the PyPI wheels.
