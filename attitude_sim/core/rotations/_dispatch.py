@@ -10,8 +10,7 @@ of scalar components that uses only real arithmetic (``+ - * /``, comparisons, b
 and 1) and the functions of the backend ``xp``. That one kernel is what runs, both ways:
 
 - One rotation: the kernel on plain Python floats with :data:`MATH` (the ``math`` module).
-  numpy's per-call overhead on arrays of 3 to 9 elements (~1 us per operation) costs far more
-  than the arithmetic, so this path makes no numpy temporaries; only the result is an array.
+  numpy's per-call overhead on arrays of 3 to 9 elements costs far more than the arithmetic, so this path makes no numpy temporaries; only the result is an array.
   :func:`plain_floats` takes a float64 array or a tuple/list of Python floats (a state tuple,
   message fields) with a few type checks; anything else goes through :func:`rows`.
 - A batch: the kernel on numpy columns with :data:`NUMPY`, in chunks of :data:`CHUNK` rows
@@ -100,8 +99,8 @@ def _cos_sin(angle):
 
 
 def _numpy_cos_sin(angle):
-    # numpy's float64 sin and cos are scalar loops (~10 ns per element here), its tan is SIMD
-    # (~1.3 ns): both from t = tan(angle / 2), cos = (1 - t)(1 + t) / (1 + t^2) and
+    # numpy's float64 sin and cos are scalar loops, its tan is SIMD (several times faster per
+    # element; bench_rotations shows the batches): both from t = tan(angle / 2), cos = (1 - t)(1 + t) / (1 + t^2) and
     # sin = 2 t / (1 + t^2). Absolute error <= 4e-16 for any finite angle (tan reduces the
     # argument exactly; the test suite checks it), relative error <= 6e-16 for sin (numpy 1.26's
     # tan is a little less accurate than 2.4's); only cos near +-pi/2 is merely
@@ -112,8 +111,8 @@ def _numpy_cos_sin(angle):
 
 
 def _numpy_hypot(a, b):
-    # numpy's hypot is a scalar loop, ~15 ns per element; the kernels' inputs are scaled (see
-    # the module docstring), so squares stay finite.
+    # numpy's hypot is a scalar loop; the kernels' inputs are scaled (see the module
+    # docstring), so squares stay finite.
     return np.sqrt(a * a + b * b)
 
 

@@ -32,7 +32,7 @@ from operator import length_hint
 
 import numpy as np
 
-#: Sets of deviates drawn at once: amortises numpy's call overhead (~0.2 us per set of 6).
+#: Sets of deviates drawn at once: amortises numpy's per-call overhead.
 BLOCK = 256
 
 #: Largest accepted ``noise_seed`` (ROS integer parameters are int64).
