@@ -10,7 +10,8 @@ of scalar components that uses only real arithmetic (``+ - * /``, comparisons, b
 and 1) and the functions of the backend ``xp``. That one kernel is what runs, both ways:
 
 - One rotation: the kernel on plain Python floats with :data:`MATH` (the ``math`` module).
-  numpy's per-call overhead on arrays of 3 to 9 elements costs far more than the arithmetic, so this path makes no numpy temporaries; only the result is an array.
+  numpy's per-call overhead on arrays of 3 to 9 elements costs far more than the arithmetic,
+  so this path makes no numpy temporaries; only the result is an array.
   :func:`plain_floats` takes a float64 array or a tuple/list of Python floats (a state tuple,
   message fields) with a few type checks; anything else goes through :func:`rows`.
 - A batch: the kernel on numpy columns with :data:`NUMPY`, in chunks of :data:`CHUNK` rows
