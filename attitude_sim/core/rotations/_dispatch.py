@@ -101,7 +101,7 @@ def _cos_sin(angle):
 
 def _numpy_cos_sin(angle):
     # numpy's float64 sin and cos are scalar loops, its tan is SIMD (several times faster per
-    # element; bench_rotations shows the batches): both from t = tan(angle / 2), cos = (1 - t)(1 + t) / (1 + t^2) and
+    # element): both from t = tan(angle / 2), cos = (1 - t)(1 + t) / (1 + t^2) and
     # sin = 2 t / (1 + t^2). Absolute error <= 4e-16 for any finite angle (tan reduces the
     # argument exactly; the test suite checks it), relative error <= 6e-16 for sin (numpy 1.26's
     # tan is a little less accurate than 2.4's); only cos near +-pi/2 is merely
