@@ -390,9 +390,17 @@ class AttitudeSimulator:
         the first at or after the current time that has not been produced yet.
         """
         self._publish_rate = self._checked_rate(publish_rate)
-        # Never schedule into the past: the state is already at time_ns.
-        self._schedule_sample(self._first_sample_index_after(
-            max(self._last_sample_ns, self._time_ns - 1)))
+        self._schedule_sample(self._first_sample_index_after(self.resample_after_ns))
+
+    @property
+    def resample_after_ns(self):
+        """
+        Return the instant a new sample rate starts after, ns (see :meth:`set_publish_rate`).
+
+        The last sample produced, or just before the current time when the state has moved on
+        past it: never schedule into the past, the state is already at ``time_ns``.
+        """
+        return max(self._last_sample_ns, self._time_ns - 1)
 
     @staticmethod
     def _checked_rate(publish_rate):

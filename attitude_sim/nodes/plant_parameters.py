@@ -72,7 +72,8 @@ def nonzero_quaternion(values):
     return values
 
 
-def _frame(value):
+def non_empty_frame(value):
+    """Return a frame id unless it is empty (refused)."""
     if not value:
         raise ValueError('must not be empty')
     return value
@@ -122,6 +123,15 @@ MAGNETORQUER_MAX_DIPOLE = ParameterSpec(
 PER_WHEEL = {'wheel_inertia': None, 'wheel_max_torque': None, 'wheel_max_speed': None,
              'wheel_viscous_friction': 0.0, 'wheel_coulomb_friction': 0.0,
              'initial_wheel_speeds': 0.0}
+
+INERTIAL_FRAME_ID = ParameterSpec(
+    'inertial_frame_id', 'string', 'world',
+    'frame_id of the inertial frame (torque commands in it are accepted); with an orbit it is '
+    'ECI.', check=non_empty_frame)
+BODY_FRAME_ID = ParameterSpec(
+    'body_frame_id', 'string', 'body',
+    'frame_id of the body frame (torque commands in it or empty are body axes).',
+    check=non_empty_frame)
 
 INERTIA = ParameterSpec(
     'inertia', 'doubles', [0.185, 0.144, 0.061],
@@ -174,12 +184,8 @@ PLANT_PARAMETERS = (
     ParameterSpec('sim_time_limit', 'double', 0.0,
                   'Pause once simulation time reaches this, s (the last sample at or before it '
                   'is published); 0 = no limit.', bounds=Range(0.0, 1e9), read_only=False),
-    ParameterSpec('inertial_frame_id', 'string', 'world',
-                  'frame_id of the inertial frame (torque commands in it are accepted); with '
-                  'an orbit it is ECI.', check=_frame),
-    ParameterSpec('body_frame_id', 'string', 'body',
-                  'frame_id of the body frame (torque commands in it or empty are body axes).',
-                  check=_frame),
+    INERTIAL_FRAME_ID,
+    BODY_FRAME_ID,
     WHEEL_NAMES,
     WHEEL_AXES,
     WHEEL_INERTIA,
@@ -222,7 +228,7 @@ PLANT_PARAMETERS = (
                   'magnetic_field unless zero).', lengths=(3,)),
     ParameterSpec('lvlh_frame_id', 'string', 'lvlh',
                   'frame_id of the local-vertical local-horizontal frame (z nadir, y opposite '
-                  'the orbit normal) of attitude/lvlh_quaternion.', check=_frame),
+                  'the orbit normal) of attitude/lvlh_quaternion.', check=non_empty_frame),
 )
 
 

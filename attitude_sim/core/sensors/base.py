@@ -111,7 +111,10 @@ class Parameter(NamedTuple):
     One sensor parameter: name, default, unit, meaning and its check.
 
     ``check(value)`` returns the value as stored (floats, tuples of floats) or raises
-    ValueError with the accepted values (``accepted``, the words a refusal uses).
+    ValueError with the accepted values (``accepted``, the words a refusal uses). ``bounds``
+    (``(low, high)`` of every number, or None) and ``lengths`` (the accepted counts of a list;
+    ``()`` for one number) say the same for a caller that declares the parameter elsewhere (a
+    ROS node), so the range is written here once.
     """
 
     name: str
@@ -120,6 +123,8 @@ class Parameter(NamedTuple):
     meaning: str
     accepted: str
     check: Callable
+    bounds: Optional[tuple] = None
+    lengths: tuple = ()
 
 
 def _finite(value):
@@ -141,7 +146,7 @@ def number(name, default, low, high, unit, meaning):
             raise ValueError
         return result
 
-    return Parameter(name, float(default), unit, meaning, accepted, check)
+    return Parameter(name, float(default), unit, meaning, accepted, check, (low, high))
 
 
 def vector(name, default, low, high, unit, meaning, scalar=False):
@@ -153,13 +158,16 @@ def vector(name, default, low, high, unit, meaning, scalar=False):
     accepted = f'3 numbers{" (or one for all axes)" if scalar else ""} in [{low:g}, {high:g}]'
 
     def check(value):
-        values = [value] * 3 if scalar and not hasattr(value, '__len__') else list(value)
+        values = list(value) if hasattr(value, '__len__') else [value]
+        if scalar and len(values) == 1:
+            values *= 3
         result = tuple(_finite(v) for v in values)
         if len(result) != 3 or not all(low <= v <= high for v in result):
             raise ValueError
         return result
 
-    return Parameter(name, check(default), unit, meaning, accepted, check)
+    return Parameter(name, check(default), unit, meaning, accepted, check, (low, high),
+                     (1, 3) if scalar else (3,))
 
 
 def matrix(name, bound, unit, meaning):
@@ -171,7 +179,8 @@ def matrix(name, bound, unit, meaning):
         return result
 
     return Parameter(name, (0.0,) * 9, unit, meaning,
-                     f'9 numbers (3x3 row-major) in [-{bound:g}, {bound:g}]', check)
+                     f'9 numbers (3x3 row-major) in [-{bound:g}, {bound:g}]', check,
+                     (-bound, bound), (9,))
 
 
 def _normalised(size):
@@ -190,7 +199,7 @@ def direction(name, default, meaning):
     """Return a :class:`Parameter` for a direction: 3 finite numbers, not all zero (normalised)."""
     check = _normalised(3)
     return Parameter(name, check(default), '1', meaning,
-                     '3 finite numbers, not all zero (normalised)', check)
+                     '3 finite numbers, not all zero (normalised)', check, lengths=(3,))
 
 
 def mounting():
@@ -198,7 +207,7 @@ def mounting():
     return Parameter('mounting_quaternion', IDENTITY_QUATERNION, '1',
                      'q_BS = (x, y, z, w): the sensor frame in the body frame, '
                      'v_B = R(q_BS) v_S', '4 finite numbers, not all zero (normalised)',
-                     _normalised(4))
+                     _normalised(4), lengths=(4,))
 
 
 def pointing(meaning):

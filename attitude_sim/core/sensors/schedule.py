@@ -136,9 +136,17 @@ class SampleGrid:
         if after_ns is None:
             after_ns = -1 if self.last_ns is None else self.last_ns
         self._set(rate)
-        # The first k with floor(k * 1e9 / rate) > after_ns, i.e. k * 1e9 / rate >= after_ns + 1.
-        self._index = max(0, -(-(int(after_ns) + 1) * self._numerator // self._scale))
+        self._index = self.index_after(after_ns)
         self.next_ns = self.instant_ns(self._index)
+
+    def index_after(self, after_ns):
+        """Return the index of the first instant strictly after ``after_ns`` (>= 0)."""
+        # The first k with floor(k * 1e9 / rate) > after_ns, i.e. k * 1e9 / rate >= after_ns + 1.
+        return max(0, -(-(int(after_ns) + 1) * self._numerator // self._scale))
+
+    def is_instant(self, time_ns):
+        """Say whether ``time_ns`` is one of the instants (``floor(k * 1e9 / rate)`` for a k)."""
+        return self.instant_ns(self.index_after(time_ns - 1)) == time_ns
 
 
 class MissedSampleError(RuntimeError):
