@@ -71,6 +71,13 @@ def run_until(arguments, topic, kind, samples, sig=signal.SIGINT):
       '-p', 'initial_wheel_speeds:=[200.0]'],
      "parameter 'initial_wheel_speeds': initial speed 200 rad/s of wheel 0 exceeds its "
      'max_speed 100 rad/s'),
+    (['-p', 'sensors:=[magnetometer]'],
+     "parameter 'sensors': magnetometer needs magnetic_field: true (and an orbit)"),
+    (['-p', 'sensors:=[gyro, gyro]'], "'gyro' named twice"),
+    (['-p', 'sensors:=[gyro, star_tracker]', '-p', 'star_tracker.rate:=0.3'],
+     "parameter 'star_tracker.rate': 0.3 Hz with publish_rate 100 Hz"),
+    (['-p', 'gyro.angle_random_walk:=-1.0'], "parameter 'gyro.angle_random_walk'"),
+    (['-p', 'sun_direction:=[0.0, 0.0, 0.0]'], "parameter 'sun_direction'"),
 ])
 def test_bad_start_up_parameter_exits_2_with_one_clear_line(arguments, fragment):
     process = start_executable('attitude_node', *arguments)

@@ -19,6 +19,7 @@ import rclpy
 from rclpy.parameter import Parameter
 from ros_harness import (Collector, DEADLINE_S, ros_context, run_installed_loop, spin_until,
                          stamp_ns, start_executable, status_values, statuses)
+from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
 
 MOMENTS = [0.185, 0.144, 0.061]
@@ -75,19 +76,27 @@ def pace_counts(got):
     return status_values(statuses(got.messages['/diagnostics'], 'pace and inputs')[-1])
 
 
-@pytest.mark.parametrize('publish_rate', [50.0, 333.0, 1000.0])
+# With sensors sampling between the truth samples (a 100 Hz gyro at 50 Hz): the plant waits
+# at the truth samples only, and the sensors leave the loop's trajectory as it is.
+SENSORS_BETWEEN = {'sensors': ['gyro', 'star_tracker'], 'gyro.rate': 100.0,
+                   'gyro.angle_random_walk': 1e-4}
+
+
+@pytest.mark.parametrize('publish_rate, extra', [(50.0, {}), (333.0, {}), (1000.0, {}),
+                                                 (50.0, SENSORS_BETWEEN)])
 def test_an_in_process_controller_answers_every_sample_and_the_loop_is_the_pure_one(
-        publish_rate):
+        publish_rate, extra):
     samples = 120
     with ros_context() as (context, executor):
         plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
-            publish_rate, sim_time_limit=(samples - 1) / publish_rate, start_paused=True)))
+            publish_rate, sim_time_limit=(samples - 1) / publish_rate, start_paused=True,
+            **extra)))
         controller = SlewControllerNode(context=context, parameter_overrides=overrides(
             {'inertia': MOMENTS, 'target_euler_321': TARGET_321, **GAINS}))
         probe = rclpy.create_node('probe', context=context)
-        got = Collector(probe, {'attitude/quaternion': QuaternionStamped,
-                                'attitude/body_rates': Vector3Stamped,
-                                'torque': Vector3Stamped})
+        topics = {'attitude/quaternion': QuaternionStamped, 'attitude/body_rates': Vector3Stamped,
+                  'torque': Vector3Stamped}
+        got = Collector(probe, {**topics, **({'sensors/gyro': Imu} if extra else {})})
         for node in (plant, controller, probe):
             executor.add_node(node)
         pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
@@ -98,8 +107,13 @@ def test_an_in_process_controller_answers_every_sample_and_the_loop_is_the_pure_
         spin_until(executor, lambda: got.count('attitude/quaternion') >= samples, DEADLINE_S,
                    f'{samples} samples')
         spin_until(executor, lambda: got.count('torque') >= samples, DEADLINE_S, 'answers')
+        gyro_samples = 2 * samples - 1 if extra else 0
+        spin_until(executor, lambda: got.count('sensors/gyro') >= gyro_samples, DEADLINE_S,
+                   'gyro samples')
         assert future.done()
     truth = closed_loop_truth(publish_rate, samples)
+    assert [stamp_ns(m) for m in got.messages['sensors/gyro']] == \
+        [k * 10_000_000 for k in range(gyro_samples)]
     stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
     assert stamps == [state.time_ns for state in truth]  # none lost, none repeated
     assert [stamp_ns(m) for m in got.messages['torque']] == stamps  # every sample answered

@@ -6,7 +6,7 @@ from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.scene import equivalent_box
 from attitude_sim.nodes.parameters import ParameterError
 from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PART_TOPICS, PLANT_TOPICS,
-                                             published_topics, TF_AVAILABLE)
+                                             published_topics, SENSOR_TOPICS, TF_AVAILABLE)
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
@@ -67,7 +67,7 @@ def test_every_output_is_published_from_the_table_with_one_stamp_per_sample():
         # a free body has none of the spacecraft parts' topics).
         expected = {'/' + t if not t.startswith('/') else t: kind
                     for t, kind in published_topics().items()
-                    if t != '/tf_static' and t not in PART_TOPICS}
+                    if t != '/tf_static' and t not in PART_TOPICS + SENSOR_TOPICS}
         assert published_by(node) == expected
         executor.remove_node(node)
         node.destroy_node()

@@ -5,8 +5,9 @@ attitude_node: the ROS 2 shell around :class:`attitude_sim.core.simulator.Attitu
 
 Commands in (``torque``; with the spacecraft's parts configured also ``wheels/command`` and
 ``magnetorquers/command``), state out (``attitude/*``, the parts' topics, ``/diagnostics``,
-``/clock``); the ROS API is the contract in ``docs/interface.md``. The physics lives in the
-simulator, the pace in the pacer, pause/step/limit/lockstep in the run control; this module
+``/clock``), measurements out (``sensors/*``, the sensors in ``sensors``); the ROS API is the
+contract in ``docs/interface.md``. The physics lives in the simulator, the sensors in their
+suite, the pace in the pacer, pause/step/limit/lockstep in the run control; this module
 translates messages and parameters into calls on them. Every command input takes one path
 (:meth:`AttitudeNode._on_command`, the inputs in :mod:`attitude_sim.nodes.plant_inputs`).
 
@@ -16,7 +17,15 @@ as fast as possible) and no further than the run control allows, so torque comma
 and parameter calls are served between bursts whatever the factor asks of the machine. The
 timer is cancelled while nothing may be integrated (paused, or waiting in lockstep) and reset by
 whatever ends the wait.
+
+Sensors: with any on, the simulator samples on the suite's grid (the least common multiple of
+``publish_rate`` and the sensor rates, :mod:`attitude_sim.core.sensors.suite`); every sample
+goes to the sensors due at it, and only the ``publish_rate`` samples are the plant's samples
+(state topics, ``~/step``, lockstep waits, diagnostics). With the sensor rates dividing
+``publish_rate`` the two grids are one and the trajectory is the same as without sensors.
 """
+
+import dataclasses
 
 import math
 import sys
@@ -34,9 +43,13 @@ from attitude_sim.nodes.plant_inputs import (CommandInput, CommandRejected, dipo
                                              wheel_command_reader)
 from attitude_sim.nodes.plant_outputs import (DiagnosticsOutput, OUTPUT_PARAMETERS,
                                               SampleOutputs, spacecraft_status,
-                                              SpacecraftOutputs, STATE_QOS)
+                                              SpacecraftOutputs, STATE_QOS, table_publisher)
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
+from attitude_sim.nodes.sensor_outputs import sensor_diagnostics, SensorOutputs
+from attitude_sim.nodes.sensor_parameters import (apply_sensor_changes, build_sensor_suite,
+                                                  check_sensors, enabled, sensor_mounts,
+                                                  SENSOR_PARAMETERS)
 from geometry_msgs.msg import Vector3Stamped
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
@@ -65,19 +78,34 @@ HALT_REPORT_PERIOD_S = 1.0
 LOCKSTEP_REPEAT_PERIOD_S = 1.0
 
 
+def check_parameters(values):
+    """Refuse plant and sensor values that do not go together (start-up and run time)."""
+    check_combination(values)
+    check_sensors(values)
+
+
 class AttitudeNode(Node):
     """The attitude plant: integrates Euler's equations, publishes the attitude."""
 
     def __init__(self, **kwargs):
         super().__init__('attitude_dynamics', **kwargs)
-        self._settings = DeclaredParameters(self, PLANT_PARAMETERS + OUTPUT_PARAMETERS,
-                                            check_combination, self._apply_parameters)
+        self._settings = DeclaredParameters(
+            self, PLANT_PARAMETERS + OUTPUT_PARAMETERS + SENSOR_PARAMETERS, check_parameters,
+            self._apply_parameters)
         values = self._settings.values
         config, warnings = build_config(values)
         for warning in warnings:
             self.get_logger().warning(warning)
         self._inertial_frame = values['inertial_frame_id']
         self._body_frame = values['body_frame_id']
+        self._sensors = self._sensor_outputs = None
+        self._sensor_conditions = {}  # name -> (condition, faults) last reported
+        if enabled(values):
+            self._sensors = build_sensor_suite(values)
+            config = dataclasses.replace(config, publish_rate=self._sensors.sample_rate)
+            self._sensor_outputs = SensorOutputs(
+                self, [(name, values[f'{name}.frame_id']) for name in enabled(values)],
+                table_publisher)
 
         self._simulator = AttitudeSimulator(config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -91,7 +119,8 @@ class AttitudeNode(Node):
         self._gimbal_lock_reported = False
         self._next_diagnostics_ns = 0
 
-        self._outputs = SampleOutputs(self, values, config.inertia)
+        self._outputs = SampleOutputs(self, values, config.inertia,
+                                      mounts=sensor_mounts(values))
         self._wheel_names = values['wheel_names']
         self._spacecraft_outputs = SpacecraftOutputs(
             self, self._simulator.sample(), self._wheel_names,
@@ -124,6 +153,7 @@ class AttitudeNode(Node):
             f'integrating with {config.integrator} at {config.integration_step_ns} ns, '
             f'publishing at {values["publish_rate"]:g} Hz, real_time_factor '
             f'{values["real_time_factor"]:g}' + (', lockstep' if gate else '') +
+            (f', sensors {", ".join(enabled(values))}' if self._sensors else '') +
             (' (paused)' if self._run.paused else ''))
 
     def _command_inputs(self, values):
@@ -149,9 +179,19 @@ class AttitudeNode(Node):
 
     # -- parameters ---------------------------------------------------------------------------
     def _apply_parameters(self, changes):
+        simulator, sensors = self._simulator, self._sensors
+        if sensors is not None:
+            sample_rate = apply_sensor_changes(sensors, self._settings.values, changes,
+                                               simulator.resample_after_ns)
+            if sample_rate is not None:
+                simulator.set_publish_rate(sample_rate)
         for name, value in changes.items():
             if name == 'publish_rate':
-                self._simulator.set_publish_rate(value)
+                if sensors is None:
+                    simulator.set_publish_rate(value)
+                else:
+                    simulator.set_publish_rate(
+                        sensors.set_publish_rate(value, simulator.resample_after_ns))
                 self._set_pace(self._pacer.real_time_factor)
             elif name == 'real_time_factor':
                 self._set_pace(value)
@@ -297,6 +337,9 @@ class AttitudeNode(Node):
     # -- services -----------------------------------------------------------------------------
     def _on_reset(self, request, response):
         self._simulator.reset()
+        if self._sensors is not None:
+            self._sensors.reset()
+            self._sensor_conditions.clear()
         self._run.reset()
         for command_input in self._inputs:
             command_input.order.forget()
@@ -338,6 +381,13 @@ class AttitudeNode(Node):
         self._spacecraft_outputs.publish(sample)
 
     def _publish(self, sample, wall_ns):
+        if self._sensors is not None:
+            is_truth, measurements = self._sensors.observe(sample)
+            self._sensor_outputs.publish(measurements)  # first: a sample's answer may need them
+            for sensor, _ in measurements:
+                self._report_sensor_change(sensor.status)
+            if not is_truth:
+                return
         self._publish_outputs(sample)
         self._last_sample = sample
         if self._run.published(sample.time_ns, wall_ns):
@@ -381,6 +431,21 @@ class AttitudeNode(Node):
             ('halted', str(simulator.halted).lower()),
             *spacecraft,
         ))
+        if self._sensors is not None:
+            for sensor in self._sensors.sensors:
+                self._publish_sensor_status(sensor.status)
+
+    def _report_sensor_change(self, status):
+        """Publish a sensor's status as soon as its condition or faults change."""
+        key = (status.condition, status.active_faults)
+        if self._sensor_conditions.get(status.name) != key:
+            self._sensor_conditions[status.name] = key
+            self._publish_sensor_status(status)
+
+    def _publish_sensor_status(self, status):
+        level, message, values = sensor_diagnostics(status)
+        self._diagnostics.publish(f'sensor {status.name}', max(status.time_ns, 0), level,
+                                  message, values)
 
     def _on_pace_timer(self):
         """Publish the pace and inputs status (once a second of wall time)."""

@@ -30,7 +30,8 @@ class PlantTopic(NamedTuple):
         ``pkg/msg/Type``.
     frame : str
         What ``header.frame_id`` holds: ``'inertial'`` (``inertial_frame_id``), ``'body'``
-        (``body_frame_id``), ``'lvlh'`` (``lvlh_frame_id``) or ``''`` (no frame). For
+        (``body_frame_id``), ``'lvlh'`` (``lvlh_frame_id``), ``'sensor'`` (the sensor's
+        ``<name>.frame_id``) or ``''`` (no frame). For
         ``attitude/markers`` the frame of every marker; for TF the parent frame of the
         transforms.
 
@@ -61,6 +62,11 @@ PLANT_TOPICS = (
     PlantTopic(None, 'orbit/velocity', 'geometry_msgs/msg/Vector3Stamped', 'inertial'),
     PlantTopic(None, 'attitude/lvlh_quaternion', 'geometry_msgs/msg/QuaternionStamped', 'lvlh'),
     PlantTopic(None, 'environment/magnetic_field', 'sensor_msgs/msg/MagneticField', 'body'),
+    # The sensors, published when they are in ``sensors`` (frame: each sensor's frame_id).
+    PlantTopic(None, 'sensors/gyro', 'sensor_msgs/msg/Imu', 'sensor'),
+    PlantTopic(None, 'sensors/star_tracker', 'sensor_msgs/msg/Imu', 'sensor'),
+    PlantTopic(None, 'sensors/magnetometer', 'sensor_msgs/msg/MagneticField', 'sensor'),
+    PlantTopic(None, 'sensors/sun', 'geometry_msgs/msg/Vector3Stamped', 'sensor'),
     PlantTopic(None, '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', ''),
     PlantTopic(None, '/clock', 'rosgraph_msgs/msg/Clock', ''),
 )
@@ -69,6 +75,8 @@ OUTPUT_NAMES = tuple(dict.fromkeys(t.output for t in PLANT_TOPICS if t.output))
 #: The topics of the spacecraft's parts: published only when the part is configured.
 PART_TOPICS = ('wheels/state', 'orbit/position', 'orbit/velocity', 'attitude/lvlh_quaternion',
                'environment/magnetic_field')
+#: The sensor topics: published only for the sensors in ``sensors``.
+SENSOR_TOPICS = tuple(t.topic for t in PLANT_TOPICS if t.topic.startswith('sensors/'))
 #: The outputs attitude_node had before the visual ones (one message per sample each).
 STATE_OUTPUTS = ('quaternion', 'euler', 'body_rates', 'imu', 'angular_momentum')
 #: TF needs ``tf2_msgs``, part of every ROS 2 install but not of the PyPI wheels.

@@ -148,7 +148,7 @@ class SensorSuite:
 
     def observe(self, sample):
         """
-        Take the sample: is it a truth sample, and what do the sensors due at it measure?
+        Take a sample: say whether it is a truth sample and what the sensors due at it measure.
 
         Returns
         -------
