@@ -13,7 +13,10 @@ from a separate process with rclpy:
   same stepping with no ROS) as the baseline in the same run; the machine's load average is
   printed with them; and the spacecraft of ``config/cubesat_adcs.yaml`` (four reaction wheels,
   gravity gradient, the magnetic field and magnetorquers: every one of its topics published)
-  against its own pure simulator;
+  against its own pure simulator; and every output with all four sensors on at their
+  typical rates (gyro 100 Hz, star tracker 4 Hz, magnetometer and sun sensor 10 Hz, with noise;
+  a 500 km orbit and the field, which the magnetometer needs), side by side with the same plant
+  without the sensors;
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
   wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
@@ -45,10 +48,18 @@ COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
           '-p', 'publish_rate:=100.0', '-p', 'integrator:=rk4']
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 TARGETS = {'rtf': 45.0, 'rtf_state': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0,
-           'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0, 'spacecraft_rtf': 40.0}
+           'latency_ms': 10.0 + 2.0, 'drift_ms': 1.0, 'spacecraft_rtf': 40.0,
+           'sensors_rtf': 40.0}
 # The spacecraft run: the installed example with every part on, at the benchmark's rates.
 SPACECRAFT = ['-p', 'integration_step:=0.001', '-p', 'publish_rate:=100.0',
               '-p', 'integrator:=rk4']
+# The sensor runs: a free body in orbit with the field, then the same with the four sensors.
+IN_ORBIT = ['-p', 'orbit_altitude:=500000.0', '-p', 'magnetic_field:=true']
+SENSORS = ['-p', 'sensors:=[gyro, star_tracker, magnetometer, sun]',
+           '-p', 'gyro.angle_random_walk:=1e-4', '-p', 'gyro.rate_random_walk:=1e-6',
+           '-p', 'star_tracker.cross_boresight_noise_arcsec:=5.0',
+           '-p', 'star_tracker.about_boresight_noise_arcsec:=40.0',
+           '-p', 'magnetometer.noise:=[1e-7]', '-p', 'sun.angular_noise:=0.005']
 
 
 def start_node(*parameters, common=COMMON):
@@ -135,14 +146,14 @@ def outputs_argument(outputs):
     return ['-p', f'outputs:=[{", ".join(outputs)}]']
 
 
-def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False):
+def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False, extra=()):
     if spacecraft:
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                           common=['--params-file', spacecraft_file(), *SPACECRAFT])
     else:
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                           '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]',
-                          *outputs_argument(outputs))
+                          *outputs_argument(outputs), *extra)
     probe = Probe(context)
     try:
         probe.wait_for_samples()
@@ -254,6 +265,10 @@ def main(argv=None):
         load = max(load, os.getloadavg()[0])
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
+        in_orbit = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT)
+        sensors = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT + SENSORS)
+        sensors_state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS,
+                                            extra=IN_ORBIT + SENSORS)
         rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
@@ -279,6 +294,14 @@ def main(argv=None):
         ['attitude_node, the same spacecraft (cubesat_adcs.yaml), 1 kHz / 100 Hz, all topics',
          f'{spacecraft["rtf"]:.0f}', f'>= {TARGETS["spacecraft_rtf"]:.0f}',
          verdict(spacecraft['rtf'] >= TARGETS['spacecraft_rtf'])],
+        ['attitude_node in orbit with the field, every output, no sensors (baseline)',
+         f'{in_orbit["rtf"]:.0f}', '-', '-'],
+        ['  the same with the four sensors on (gyro 100 Hz, tracker 4 Hz, magnetometer and sun '
+         '10 Hz)', f'{sensors["rtf"]:.0f}', f'>= {TARGETS["sensors_rtf"]:.0f}',
+         verdict(sensors['rtf'] >= TARGETS['sensors_rtf'])],
+        ['  the same, state outputs only (the orbit, LVLH and field topics still published)',
+         f'{sensors_state["rtf"]:.0f}', f'>= {TARGETS["sensors_rtf"]:.0f}',
+         verdict(sensors_state['rtf'] >= TARGETS['sensors_rtf'])],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',

@@ -30,6 +30,21 @@
 # spacecraft's residual dipole of a few mA m^2 (harness loops, battery), which acts whether or
 # not the torquers are on.
 #
+# Sensors (attitude_node publishes them on sensors/*; the estimator reads the same numbers):
+# - gyro: a tactical-grade MEMS unit at the control rate (50 Hz): angle random walk
+#   0.15 deg/sqrt(h) = 0.15 * pi/180 / 60 = 4.4e-5 rad/sqrt(s); rate random walk 3e-8 rad/s^1.5
+#   (the bias wanders ~0.4 deg/h per sqrt(h)); turn-on bias of ~20 deg/h (1e-4 rad/s) per axis,
+#   500 ppm scale factor, 1e-6 rad/s LSB, 400 deg/s range.
+# - star tracker: a CubeSat tracker, 5 Hz, 6 arcsec across and 40 arcsec about the boresight,
+#   30 deg Sun exclusion; boresight (its z) along body -z, away from the wheels' pyramid:
+#   mounted turned 180 deg about body x, q_BS = (1, 0, 0, 0).
+# - magnetometer: 10 Hz, 50 nT 1-sigma per axis, a residual bias of 100-200 nT after
+#   calibration; aligned with the body.
+# - sun sensor: a fine sun sensor on +x, 10 Hz, 0.5 deg = 0.0087 rad 1-sigma, 60 deg half-angle
+#   field of view: its z turned onto body +x, 90 deg about body y, q_BS = (0, 0.7071, 0, 0.7071).
+# The Sun moves with the date: simulation time 0 is 2026-01-01 0h UT (Julian date 2461041.5);
+# eclipse from the orbit. noise_seed fixes the noise: the same seed, the same measurements.
+#
 # Rates: a deployer tip-off tumble of about 1-2 deg/s.
 /**:
   ros__parameters:
@@ -71,6 +86,28 @@
     magnetorquer_max_dipole: [0.2, 0.2, 0.2]    # A m^2 per body axis
     residual_dipole: [0.002, -0.001, 0.0015]    # A m^2, body axes
     bdot_gain: 2.0e5                            # bdot_controller: A m^2 s/T
+    sensors: [gyro, star_tracker, magnetometer, sun]
+    noise_seed: 1
+    sun_julian_date: 2461041.5                  # 2026-01-01 0h UT at t = 0
+    gyro.rate: 50.0                             # Hz
+    gyro.angle_random_walk: 4.4e-5              # rad/sqrt(s)
+    gyro.rate_random_walk: 3.0e-8               # rad/s^1.5
+    gyro.bias: [1.0e-4, -6.0e-5, 8.0e-5]        # rad/s, gyro axes
+    gyro.scale_factor_error: [5.0e-4, -3.0e-4, 4.0e-4]
+    gyro.quantization: 1.0e-6                   # rad/s
+    gyro.saturation: 6.98                       # rad/s (400 deg/s)
+    star_tracker.rate: 5.0                      # Hz
+    star_tracker.cross_boresight_noise_arcsec: 6.0
+    star_tracker.about_boresight_noise_arcsec: 40.0
+    star_tracker.sun_exclusion_half_angle_deg: 30.0
+    star_tracker.mounting_quaternion: [1.0, 0.0, 0.0, 0.0]
+    magnetometer.rate: 10.0                     # Hz
+    magnetometer.noise: [5.0e-8]                # T, each axis
+    magnetometer.bias: [1.5e-7, -1.0e-7, 2.0e-7]   # T, sensor axes
+    sun.rate: 10.0                              # Hz
+    sun.angular_noise: 0.0087                   # rad
+    sun.fov_half_angle_deg: 60.0
+    sun.mounting_quaternion: [0.0, 0.7071067811865476, 0.0, 0.7071067811865476]
 /**/slew_controller:                            # in any namespace
   ros__parameters:
     actuator: wheels                            # command wheels/command from wheels/state

@@ -82,8 +82,10 @@ SENSORS_BETWEEN = {'sensors': ['gyro', 'star_tracker'], 'gyro.rate': 100.0,
                    'gyro.angle_random_walk': 1e-4}
 
 
+# At 1 Hz a sample period (1000 steps) takes longer than one burst: the plant must go on after
+# the burst that a command started.
 @pytest.mark.parametrize('publish_rate, extra', [(50.0, {}), (333.0, {}), (1000.0, {}),
-                                                 (50.0, SENSORS_BETWEEN)])
+                                                 (50.0, SENSORS_BETWEEN), (1.0, {})])
 def test_an_in_process_controller_answers_every_sample_and_the_loop_is_the_pure_one(
         publish_rate, extra):
     samples = 120

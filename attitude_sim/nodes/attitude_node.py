@@ -266,6 +266,11 @@ class AttitudeNode(Node):
                       simulator.integration_step_ns)
         if simulator.halted:
             self._report_halt()
+        elif not blocked:
+            # The budget ran out on the way: go on at the next wake-up. (A command that ends a
+            # lockstep wait integrates from its callback, with the timer cancelled by the wait.)
+            if self._timer.is_canceled():
+                self._wake()
         elif blocked:
             self._timer.cancel()  # nothing to do until something ends the block
             if blocked == 'waiting':
