@@ -238,3 +238,22 @@ def test_run_time_parameters_change_and_bad_values_are_refused():
         spin_until(executor, lambda: got.count('attitude/quaternion') > 20, DEADLINE_S, 'samples')
     stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
     assert set(np.diff(stamps[-10:])) == {50_000_000}
+
+
+def test_empty_arrays_survive_any_number_of_dump_and_reload_cycles(tmp_path):
+    # `ros2 param dump` writes an empty array as `[]`, which rcl reads back as "not set" (then
+    # dumped as null, read back as 'null'): each must leave the declared empty array, so the
+    # next dump writes `[]` again instead of drifting to the string 'null'.
+    names = ('sensors', 'wheel_names', 'magnetorquer_max_dipole', 'initial_wheel_speeds')
+    for dumped in ('[]', 'null', "'null'"):
+        path = tmp_path / 'dump.yaml'
+        path.write_text('/**:\n  ros__parameters:\n' +
+                        ''.join(f'    {name}: {dumped}\n' for name in names))
+        with ros_context() as (context, _):
+            node = AttitudeNode(context=context, cli_args=['--ros-args', '--params-file',
+                                                           str(path)])
+            for name in names:
+                parameter = node.get_parameter(name)
+                assert parameter.value == [] and \
+                    parameter.type_ != Parameter.Type.STRING, (dumped, name, parameter.value)
+            node.destroy_node()

@@ -50,6 +50,8 @@ def test_defaults_build_a_valid_config():
     ('real_time_factor', -1.0, 'outside 0, or [0.001, 10000]'),
     ('real_time_factor', 1e-200, 'outside 0, or [0.001, 10000]'),
     ('max_torque', True, 'number'),
+    # What `ros2 param set ... 1e-3` sends: YAML 1.1 reads it as a string; the refusal says so.
+    ('max_torque', '1e-3', "got '1e-3' (YAML reads an exponent without a decimal point as text"),
     ('integrator', 'euler_forward', "'euler_forward' is not one of"),
     ('body_frame_id', '', 'empty'),
     ('publish_clock', 'yes', 'true or false'),

@@ -49,6 +49,17 @@ def is_dumped_null(value):
     return type(value) is str and value in _DUMPED_NULLS
 
 
+def _yaml_hint(value):
+    """Say why a number arrived as text: YAML 1.1 reads ``1e-3`` (no point) as a string."""
+    if not isinstance(value, str) or 'e' not in value.lower() or '.' in value:
+        return ''
+    try:
+        float(value)
+    except ValueError:
+        return ''
+    return ' (YAML reads an exponent without a decimal point as text: write e.g. 1.0e-3)'
+
+
 def _number(value):
     return f'{value:g}'
 
@@ -149,9 +160,9 @@ class ParameterSpec:
             # Doubles accept YAML integers, and "not given" has no type: both need dynamic
             # typing; the spec checks the type itself.
             dynamic_typing=self.kind in ('double', 'doubles') or self.default is None or
-            self.integers_as_strings or self._empty_array())
+            self.integers_as_strings or self.is_empty_array())
 
-    def _empty_array(self):
+    def is_empty_array(self):
         """Return True for an array whose default is empty ("none"; rclpy infers no type)."""
         return self.kind in ('doubles', 'strings') and self.default == []
 
@@ -162,7 +173,7 @@ class ParameterSpec:
         None (or a dumped ``null``) is accepted only for a parameter without a default, and
         means the empty array for an array whose default is empty.
         """
-        if self._empty_array() and (value is None or is_dumped_null(value)):
+        if self.is_empty_array() and (value is None or is_dumped_null(value)):
             return []
         if value is None or (self.default is None and is_dumped_null(value)):
             if self.default is not None:
@@ -183,7 +194,7 @@ class ParameterSpec:
 
     def _double(self, value):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f'expected a number, got {value!r}')
+            raise ValueError(f'expected a number, got {value!r}' + _yaml_hint(value))
         number = float(value)
         if not math.isfinite(number):
             raise ValueError(f'must be finite, got {number}')
@@ -280,10 +291,13 @@ class DeclaredParameters:
 
     def _declare(self, node, spec):
         # A dumped null among the overrides (rcl reads it back as the string 'null') is declared
-        # ignoring the override, so the parameter stays unset. rclpy 7.1 has no public read of
-        # the overrides, and a read-only parameter cannot be undeclared and declared again.
+        # ignoring the override, so the parameter stays unset. So is a dumped empty array: rcl
+        # reads `[]` as "not set", which would be dumped as null the next time and come back as
+        # 'null'; the declared default (the empty array) stands instead. rclpy 7.1 has no public
+        # read of the overrides, and a read-only parameter cannot be undeclared and declared again.
         override = getattr(node, '_parameter_overrides', {}).get(spec.name)
-        ignore = spec.default is None and override is not None and is_dumped_null(override.value)
+        ignore = override is not None and (spec.default is None or spec.is_empty_array()) and \
+            (override.value is None or is_dumped_null(override.value))
         try:
             (parameter,) = node.declare_parameters(
                 '', [(spec.name, spec.default, spec.descriptor())], ignore_override=ignore)
