@@ -34,6 +34,7 @@ setup(
             'attitude_convert = attitude_sim.tools.convert_cli:main',
             'slew_controller = attitude_sim.nodes.slew_controller:main',
             'bdot_controller = attitude_sim.nodes.bdot_controller:main',
+            'attitude_estimator = attitude_sim.nodes.attitude_estimator:main',
             'attitude_record = attitude_sim.tools.recorder:main',
             'attitude_plot = attitude_sim.tools.plot:main',
             'attitude_demo = attitude_sim.tools.demo:main',
