@@ -24,6 +24,7 @@ from ros_harness import (Collector, DEADLINE_S, RELIABLE, ros_context, spin_for,
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
+from scipy.spatial.transform import Rotation
 from std_msgs.msg import String
 from std_srvs.srv import SetBool
 import yaml
@@ -249,3 +250,115 @@ def test_attitude_record_cli_records_namespaced_and_discovered_topics_until_sigi
     messages = read_bag(bag)
     assert [m.vector.x for _, m in messages['/sat1/torque']] == [0.0, 1.0, 2.0, 3.0, 4.0]
     assert [m.data for _, m in messages['/chatter']] == [f'hello {k}' for k in range(5)]
+
+
+def _compose(*rotations):
+    """Return the quaternion (x, y, z, w) of rotations (quaternions or rotation vectors)."""
+    result = Rotation.identity()
+    for r in rotations:
+        result = result * (Rotation.from_quat(r) if len(r) == 4 else Rotation.from_rotvec(r))
+    return tuple(result.as_quat().tolist())
+
+
+MOUNTING = _compose((0.0, 0.42, 0.56))  # the tracker's q_BS in the synthetic bag (0.7 rad)
+TRACKER_ERROR = 0.002  # rad, about the tracker's z axis
+ESTIMATE_ERROR = 0.001  # rad, about the body x axis
+
+
+def write_estimation_bag(path, status=True, samples=40):
+    """
+    Write the plant's topics with a gyro, a star tracker (every 4th sample) and an estimate.
+
+    Truth as in :func:`write_bag`: a rotation about z by ``k / 20`` rad. The estimate is off by
+    :data:`ESTIMATE_ERROR` about body x, the tracker by :data:`TRACKER_ERROR` about its z axis
+    (mounted with :data:`MOUNTING`); the gyro reads the truth + 1e-3 rad/s on x, the estimated
+    rates the truth + 1e-4. With ``status`` the estimator's diagnostics give the mounting.
+    """
+    types = TYPESTORE.types
+    Time, Header = types['builtin_interfaces/msg/Time'], types['std_msgs/msg/Header']
+    Quaternion = types['geometry_msgs/msg/Quaternion']
+    Vector3 = types['geometry_msgs/msg/Vector3']
+    Imu, KeyValue = types['sensor_msgs/msg/Imu'], types['diagnostic_msgs/msg/KeyValue']
+    topics = {**plant_topics(''), '/sensors/gyro': 'sensor_msgs/msg/Imu',
+              '/sensors/star_tracker': 'sensor_msgs/msg/Imu',
+              '/estimate/quaternion': 'geometry_msgs/msg/QuaternionStamped',
+              '/estimate/body_rates': 'geometry_msgs/msg/Vector3Stamped',
+              '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray'}
+    unknown = np.array([-1.0] + [0.0] * 8)
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        connections = {topic: writer.add_connection(topic, kind, typestore=TYPESTORE)
+                       for topic, kind in topics.items()}
+
+        def write(topic, message, stamp):
+            writer.write(connections[topic], stamp,
+                         TYPESTORE.serialize_cdr(message, topics[topic]))
+
+        for k in range(samples):
+            stamp = k * PERIOD_NS
+            header = Header(stamp=Time(sec=stamp // 10**9, nanosec=stamp % 10**9), frame_id='')
+            truth = (0.0, 0.0, math.sin(k / 40), math.cos(k / 40))
+            estimate = _compose(truth, (ESTIMATE_ERROR, 0.0, 0.0))
+            for topic, q in (('/attitude/quaternion', truth), ('/estimate/quaternion', estimate)):
+                write(topic, types[topics[topic]](header=header, quaternion=Quaternion(
+                    x=q[0], y=q[1], z=q[2], w=q[3])), stamp)
+            for topic, x in (('/attitude/euler', 0.0), ('/attitude/body_rates', 0.0),
+                             ('/attitude/angular_momentum', 0.0),
+                             ('/estimate/body_rates', 1e-4)):
+                write(topic, types[topics[topic]](header=header, vector=Vector3(
+                    x=x, y=0.0, z=1.0)), stamp)
+            write('/sensors/gyro', Imu(
+                header=header, orientation=Quaternion(x=0.0, y=0.0, z=0.0, w=1.0),
+                orientation_covariance=unknown, angular_velocity=Vector3(x=1e-3, y=0.0, z=1.0),
+                angular_velocity_covariance=np.zeros(9),
+                linear_acceleration=Vector3(x=0.0, y=0.0, z=0.0),
+                linear_acceleration_covariance=unknown), stamp)
+            if k % 4 == 0:
+                q = _compose(truth, MOUNTING, (0.0, 0.0, TRACKER_ERROR))
+                write('/sensors/star_tracker', Imu(
+                    header=header, orientation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3]),
+                    orientation_covariance=np.eye(3).ravel() * 1e-8,
+                    angular_velocity=Vector3(x=0.0, y=0.0, z=0.0),
+                    angular_velocity_covariance=unknown,
+                    linear_acceleration=Vector3(x=0.0, y=0.0, z=0.0),
+                    linear_acceleration_covariance=unknown), stamp)
+            if status and k % 20 == 0:
+                mounting = ', '.join(repr(v) for v in MOUNTING)
+                write('/diagnostics', types['diagnostic_msgs/msg/DiagnosticArray'](
+                    header=header, status=[types['diagnostic_msgs/msg/DiagnosticStatus'](
+                        level=0, name='/attitude_estimator: attitude estimator',
+                        message='estimating', hardware_id='/attitude_estimator',
+                        values=[KeyValue(key='star_tracker_mounting_quaternion',
+                                         value=mounting)])]), stamp)
+
+
+def test_plot_compares_truth_measured_and_estimated_when_the_bag_has_them(tmp_path):
+    bag = tmp_path / 'estimation'
+    write_estimation_bag(bag)
+    series = plot.read_series(bag)
+    mounting, source = plot.tracker_mounting(series)
+    assert source == 'diagnostics' and np.allclose(mounting, MOUNTING, rtol=0, atol=1e-15)
+    truth = series['attitude/quaternion']
+    times, angles = plot.attitude_errors(truth, series['sensors/star_tracker'], mounting)
+    assert times == truth[0][::4] and np.allclose(angles, TRACKER_ERROR, rtol=1e-9, atol=0)
+    times, angles = plot.attitude_errors(truth, series['estimate/quaternion'])
+    assert times == truth[0] and np.allclose(angles, ESTIMATE_ERROR, rtol=1e-9, atol=0)
+    # Without the mounting the tracker's frame is taken for the body: off by the mounting.
+    _, angles = plot.attitude_errors(truth, series['sensors/star_tracker'])
+    assert not np.allclose(angles, TRACKER_ERROR, rtol=0.1)
+    assert series['sensors/gyro'][1][0] == (1e-3, 0.0, 1.0)
+    assert series['estimate/body_rates'][1][0] == (1e-4, 0.0, 1.0)
+    output = plot.plot_bag(bag, tmp_path / 'estimation.png')
+    data = output.read_bytes()
+    # A fourth row of panels: the errors and the three sets of rates.
+    assert (int.from_bytes(data[16:20], 'big'), int.from_bytes(data[20:24], 'big')) == \
+        (1300, 1300)
+
+
+def test_the_tracker_mounting_can_be_given_when_the_bag_does_not_say(tmp_path, capsys):
+    bag = tmp_path / 'estimation'
+    write_estimation_bag(bag, status=False)
+    series = plot.read_series(bag)
+    assert plot.tracker_mounting(series) == (plot.IDENTITY, None)
+    assert plot.tracker_mounting(series, list(MOUNTING)) == (MOUNTING, 'given')
+    assert plot.main([str(bag), '--star-tracker-mounting', *map(repr, MOUNTING)]) == 0
+    assert capsys.readouterr().out.strip() == str(tmp_path / 'estimation.png')

@@ -14,7 +14,18 @@ attitude_plot: one PNG of an attitude_sim run from any rosbag2 bag (mcap or sqli
   ``/diagnostics``, if recorded),
 - the controller's pointing error ``|slew/error|`` (deg, log scale), if recorded;
 - with reaction wheels (``wheels/state`` in the bag), a row more: each wheel's speed relative
-  to the body (rad/s) and the torque applied to it (mN m, after saturation and friction).
+  to the body (rad/s) and the torque applied to it (mN m, after saturation and friction);
+- with sensors or an estimator (``sensors/gyro``, ``sensors/star_tracker``,
+  ``estimate/quaternion``, ``estimate/body_rates``: any of them), a row more, truth against
+  measured against estimated: the attitude error angle (deg, log scale) of the star tracker's
+  body attitude and of the estimate against ``attitude/quaternion`` at the same stamps, and the
+  body rates of the truth, the gyro and the estimate (deg/s).
+
+The star tracker measures its own frame: its body attitude is ``q_IB = q_IS (x) conj(q_BS)``
+with the mounting ``q_BS`` taken from, in this order, ``star_tracker_mounting`` (the option
+``--star-tracker-mounting X Y Z W``), the estimator's status in ``/diagnostics``
+(``star_tracker_mounting_quaternion``), the body-to-tracker transform in ``/tf_static``, or
+else the identity (the panel then says so).
 
 The plant's topics are found by suffix (``<namespace>/attitude/quaternion`` ...): a bag with one
 plant in any namespace needs no option; with several, ``--namespace`` picks one. A bag without
@@ -37,7 +48,12 @@ REQUIRED = ('attitude/quaternion', 'attitude/euler', 'attitude/body_rates',
             'attitude/angular_momentum')
 #: Drawn when present.
 OPTIONAL = ('torque', 'slew/error', 'wheels/state', 'wheels/command')
+#: Truth against measured against estimated: drawn (one more row) when any is present.
+ESTIMATION = ('sensors/gyro', 'sensors/star_tracker', 'estimate/quaternion',
+              'estimate/body_rates')
 DIAGNOSTICS = '/diagnostics'
+TF_STATIC = '/tf_static'
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
 #: Stamps later than this (s) are wall-clock stamps: the axis then starts at the first sample.
 WALL_CLOCK_STAMP_S = 86400.0
 
@@ -68,8 +84,12 @@ def read_series(bag, namespace=None):
     Returns
     -------
     dict
-        ``'namespace'``, and per relative topic name (plus ``'kinetic_energy'``) a pair
-        ``(times, rows)`` of lists: stamps in s and the values of each message.
+        ``'namespace'``, per relative topic name (plus ``'kinetic_energy'``) a pair
+        ``(times, rows)`` of lists: stamps in s and the values of each message (quaternions
+        ``(x, y, z, w)``, vectors ``(x, y, z)``; the gyro's rates, the tracker's orientation),
+        and ``'mountings'``: ``{source: q_BS}`` of the star tracker mountings found in the bag
+        (``'diagnostics'``: the estimator's status; ``'tf_static'``: the transform to the
+        tracker messages' frame).
 
     """
     bag = Path(bag)
@@ -81,8 +101,10 @@ def read_series(bag, namespace=None):
     try:
         topics = {connection.topic for connection in reader.connections}
         namespace = _namespace(topics, namespace)
-        wanted = {namespace + '/' + name: name for name in REQUIRED + OPTIONAL}
+        wanted = {namespace + '/' + name: name for name in REQUIRED + OPTIONAL + ESTIMATION}
         wanted[DIAGNOSTICS] = DIAGNOSTICS
+        wanted[TF_STATIC] = TF_STATIC
+        mountings, transforms, tracker_frame = {}, {}, None
         missing = [topic for topic, name in wanted.items() if name in REQUIRED and
                    topic not in topics]
         if missing:
@@ -96,12 +118,25 @@ def read_series(bag, namespace=None):
             message = reader.deserialize(data, connection.msgtype)
             if name == DIAGNOSTICS:
                 _read_energy(message, namespace, series['kinetic_energy'])
+                _read_mounting(message, namespace, mountings)
+                continue
+            if name == TF_STATIC:
+                for transform in message.transforms:
+                    r = transform.transform.rotation
+                    transforms[transform.child_frame_id] = (r.x, r.y, r.z, r.w)
                 continue
             times, rows = series[name]
             times.append(_stamp_s(message))
-            if name == 'attitude/quaternion':
+            if name in ('attitude/quaternion', 'estimate/quaternion'):
                 q = message.quaternion
                 rows.append((q.x, q.y, q.z, q.w))
+            elif name == 'sensors/gyro':
+                w = message.angular_velocity
+                rows.append((w.x, w.y, w.z))
+            elif name == 'sensors/star_tracker':
+                q = message.orientation
+                rows.append((q.x, q.y, q.z, q.w))
+                tracker_frame = message.header.frame_id
             elif name == 'wheels/state':
                 rows.append((tuple(message.name), tuple(message.velocity),
                              tuple(message.effort)))
@@ -112,8 +147,66 @@ def read_series(bag, namespace=None):
                 rows.append((v.x, v.y, v.z))
     finally:
         reader.close()
+    if tracker_frame in transforms:
+        mountings['tf_static'] = transforms[tracker_frame]
     series['namespace'] = namespace
+    series['mountings'] = mountings
     return series
+
+
+def _read_mounting(message, namespace, into):
+    """Read the tracker mounting from the estimator's status of ``namespace`` (if any)."""
+    for status in message.status:
+        values = {item.key: item.value for item in status.values}
+        if 'star_tracker_mounting_quaternion' in values and \
+                status.hardware_id.rpartition('/')[0] == namespace:
+            into['diagnostics'] = tuple(
+                float(v) for v in values['star_tracker_mounting_quaternion'].split(','))
+
+
+def _multiply(p, q):
+    """Return the Hamilton product ``p (x) q`` of ``(x, y, z, w)`` tuples."""
+    px, py, pz, pw = p
+    qx, qy, qz, qw = q
+    return (pw * qx + px * qw + py * qz - pz * qy, pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw, pw * qw - px * qx - py * qy - pz * qz)
+
+
+def _conjugate(q):
+    return (-q[0], -q[1], -q[2], q[3])
+
+
+def attitude_errors(truth, measured, mounting=IDENTITY):
+    """
+    Return ``(times, angles)``: the error angle (rad) of ``measured`` against ``truth``.
+
+    Both are ``(times, quaternions)`` series; only stamps present in both count. ``measured``
+    is of a frame mounted with ``mounting`` (``q_BS``; the identity for a body attitude), so its
+    body attitude ``q_m (x) conj(q_BS)`` is compared: the angle of ``conj(q_true) (x) q_IB``,
+    ``2 atan2(|vector part|, |scalar part|)`` (accurate down to the smallest angles, unlike an
+    arc cosine).
+    """
+    by_time = dict(zip(*truth))
+    unmount = _conjugate(mounting)
+    times, angles = [], []
+    for time, q in zip(*measured):
+        true = by_time.get(time)
+        if true is None:
+            continue
+        x, y, z, w = _multiply(_conjugate(true), _multiply(q, unmount))
+        times.append(time)
+        angles.append(2.0 * math.atan2(math.sqrt(x * x + y * y + z * z), abs(w)))
+    return times, angles
+
+
+def tracker_mounting(series, mounting=None):
+    """Return ``(q_BS, source)``: the tracker mounting to use (see the module for the order)."""
+    if mounting is not None:
+        return tuple(float(v) for v in mounting), 'given'
+    for source in ('diagnostics', 'tf_static'):
+        if source in series['mountings']:
+            return series['mountings'][source], source
+    return IDENTITY, None
 
 
 def _read_energy(message, namespace, into):
@@ -153,23 +246,63 @@ def _draw_wheels(axes, series):
         panel.grid(True, alpha=0.3)
 
 
-def plot_bag(bag, output, namespace=None):
+def _draw_estimation(axes, series, mounting, source):
+    """Attitude errors against the truth (deg, log) and body rates truth/gyro/estimate."""
+    error, rates = axes
+    degrees = math.degrees(1.0)
+    truth = series['attitude/quaternion']
+    error.set_title('attitude error against the truth (deg)')
+    drawn = False
+    for name, label, q_bs, style in (
+            ('sensors/star_tracker', 'star tracker (body attitude)' +
+             ('' if source else ', mounting assumed identity'), mounting,
+             {'marker': '.', 'linestyle': 'none', 'markersize': 3}),
+            ('estimate/quaternion', 'estimate', IDENTITY, {})):
+        times, angles = attitude_errors(truth, series[name], q_bs)
+        if times:
+            error.semilogy(times, [max(a * degrees, 1e-9) for a in angles], label=label,
+                           **style)
+            drawn = True
+    if drawn:
+        error.legend(loc='upper right', fontsize='small')
+        error.grid(True, which='both', alpha=0.3)
+    else:
+        _absent(error, 'no star tracker or estimate at the truth stamps')
+    rates.set_title('body rates: truth (solid), gyro (dots), estimate (dashed) (deg/s)')
+    for name, style in (('attitude/body_rates', {}),
+                        ('sensors/gyro', {'marker': '.', 'linestyle': 'none',
+                                          'markersize': 2, 'alpha': 0.5}),
+                        ('estimate/body_rates', {'linestyle': '--'})):
+        times, rows = series[name]
+        for column, (axis, color) in enumerate(zip('xyz', ('tab:blue', 'tab:orange',
+                                                           'tab:green'))):
+            rates.plot(times, [row[column] * degrees for row in rows], color=color,
+                       label=axis if name == 'attitude/body_rates' else None, **style)
+    rates.legend(loc='upper right', fontsize='small')
+    rates.grid(True, alpha=0.3)
+
+
+def plot_bag(bag, output, namespace=None, star_tracker_mounting=None):
     """
     Draw the run in ``bag`` into the PNG ``output``; return the output path.
 
-    Raises :class:`PlotError` for a bag that cannot be read or lacks the plant topics.
+    ``star_tracker_mounting``: ``q_BS`` (x, y, z, w) of the star tracker, if the bag does not
+    say (see the module). Raises :class:`PlotError` for a bag that cannot be read or lacks the
+    plant topics.
     """
     series = read_series(bag, namespace)
     first = series['attitude/quaternion'][0][0] if series['attitude/quaternion'][0] else 0.0
     offset = first if first > WALL_CLOCK_STAMP_S else 0.0
     for name, value in series.items():
-        if name != 'namespace':
+        if name not in ('namespace', 'mountings'):
             value[0][:] = [t - offset for t in value[0]]
     degrees = math.degrees(1.0)
 
     wheels = series['wheels/state']
-    figure = Figure(figsize=(13, 13 if wheels[0] else 10), layout='constrained')
-    grid = figure.subplots(4 if wheels[0] else 3, 2, sharex=True)
+    estimation = any(series[name][0] for name in ESTIMATION)
+    rows = 3 + bool(wheels[0]) + estimation
+    figure = Figure(figsize=(13, 10 + 3 * (rows - 3)), layout='constrained')
+    grid = figure.subplots(rows, 2, sharex=True)
     (quaternion, euler), (rates, torque), (energy, error) = grid[:3]
     name = '/'.join(Path(bag).resolve().parts[-2:])  # `demo_<date-time>/bag`, not just `bag`
     figure.suptitle(f'{name}: attitude_sim plant {series["namespace"] or "/"}')
@@ -215,6 +348,8 @@ def plot_bag(bag, output, namespace=None):
         _absent(error, 'no controller error recorded')
     if wheels[0]:
         _draw_wheels(grid[3], wheels)
+    if estimation:
+        _draw_estimation(grid[-1], series, *tracker_mounting(series, star_tracker_mounting))
     label = 'time since first sample (s)' if offset else 'header stamp (s)'
     for axes in grid[-1]:
         axes.set_xlabel(label)
@@ -232,11 +367,15 @@ def main(args=None):
     parser.add_argument('-o', '--output', type=Path,
                         help='PNG to write (default: BAG.png next to the bag)')
     parser.add_argument('--namespace', help="the plant's namespace (default: auto-detect)")
+    parser.add_argument('--star-tracker-mounting', nargs=4, type=float,
+                        metavar=('X', 'Y', 'Z', 'W'),
+                        help='the star tracker mounting q_BS (default: from the bag, else '
+                             'the identity)')
     options = parser.parse_args(args)
     bag = options.bag if options.bag.name else options.bag.resolve()  # `.` has no name
     output = options.output or bag.with_suffix('.png')
     try:
-        print(plot_bag(bag, output, options.namespace))
+        print(plot_bag(bag, output, options.namespace, options.star_tracker_mounting))
     except PlotError as error:
         print(f'attitude_plot: {error}', file=sys.stderr)
         return 2
