@@ -10,9 +10,10 @@ version 9, as ROS 2 Jazzy writes; ``mcap`` storage by default, ``sqlite3`` on re
 standard ``metadata.yaml``, readable by ``ros2 bag info``/``play``, Foxglove and ``rosbags``.
 
 - Topics: by default every topic of the attitude_sim graph (:data:`DEFAULT_TOPICS`: the plant's
-  outputs from :mod:`attitude_sim.nodes.plant_topics`, those of its wheels, orbit and field
-  included, the commands ``torque``, ``wheels/command`` and ``magnetorquers/command``,
-  ``slew/error``, the converter's outputs).
+  outputs from :mod:`attitude_sim.nodes.plant_topics`, those of its wheels, orbit, field and
+  sensors included, the commands ``torque``, ``wheels/command`` and ``magnetorquers/command``,
+  ``slew/error``, the estimator's ``estimate/quaternion`` and ``estimate/body_rates``, the
+  converter's outputs).
   Relative names resolve in the recorder node's namespace, as for any node: run it with
   ``--ros-args -r __ns:=/sat1`` to record the plant in ``/sat1``. These topics are subscribed at
   start-up, before their publishers exist, so nothing a plant publishes later is missed; other
@@ -52,13 +53,15 @@ from rosbags.typesys import get_typestore, Stores
 
 #: Topics recorded by default and their types (relative names: in the recorder's namespace):
 #: everything the plant publishes here (its table; TF where ``tf2_msgs`` exists), the
-#: controller's and the converter's outputs.
+#: controllers', the estimator's and the converter's outputs.
 DEFAULT_TOPICS = {
     **published_topics(),
     'torque': 'geometry_msgs/msg/Vector3Stamped',
     'wheels/command': 'sensor_msgs/msg/JointState',
     'magnetorquers/command': 'geometry_msgs/msg/Vector3Stamped',
     'slew/error': 'geometry_msgs/msg/Vector3Stamped',
+    'estimate/quaternion': 'geometry_msgs/msg/QuaternionStamped',
+    'estimate/body_rates': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/euler_out': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/axis_angle_out': 'geometry_msgs/msg/Vector3Stamped',
     'attitude_converter/quaternion_out': 'geometry_msgs/msg/QuaternionStamped',
