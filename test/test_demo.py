@@ -8,7 +8,9 @@ The demo slews the 12U CubeSat of ``config/cubesat_adcs.yaml`` with its reaction
 The demo runs twice (module fixture) as a user runs it, a subprocess of the installed console
 script; its bags are then checked with ``rosbags`` -- every sample answered, no gap, the two runs
 bit-identical -- and its final attitude against the target with scipy's ``Rotation``
-(independent of the controller's own error).
+(independent of the controller's own error). Once more with ``--estimator``: the loop closed on
+attitude_estimator, whose recorded estimates are checked against the ordering rule run on the
+recorded sensors.
 """
 
 import ast
@@ -18,7 +20,9 @@ import os
 import re
 import subprocess
 
-from attitude_sim.tools.demo import last_sample_index, SettlingMonitor
+from attitude_sim.core.sensors import AttitudeEstimator
+from attitude_sim.nodes.estimator_inputs import checked_attitude, OrderedEstimator
+from attitude_sim.tools.demo import ESTIMATOR_SENSORS, last_sample_index, SettlingMonitor
 import pytest
 from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT, statuses
 from rosbags.highlevel import AnyReader
@@ -139,6 +143,80 @@ def test_demo_final_attitude_is_the_target_within_a_tenth_of_a_degree(demos):
     assert '/torque' not in messages
     speeds = messages['/wheels/state'][-1][1].velocity
     assert max(abs(v - w) for v, w in zip(speeds, (100.0, -100.0, 100.0, -100.0))) > 50.0
+
+
+@pytest.fixture(scope='module')
+def estimator_demo(tmp_path_factory):
+    """Run the installed attitude_demo once with --estimator; return (process, run dir)."""
+    output = tmp_path_factory.mktemp('estimator')
+    result = subprocess.run([str(EXECUTABLES / 'attitude_demo'), '--estimator', '--output-dir',
+                             str(output)], capture_output=True, text=True, timeout=RUN_LIMIT_S,
+                            env={**os.environ, **INSTALL_ENV})
+    directories = list(output.glob('demo_*'))
+    assert len(directories) == 1, result.stdout + result.stderr
+    return result, directories[0]
+
+
+def test_demo_on_the_estimator_settles_every_sample_answered_with_the_rules_estimates(
+        estimator_demo):
+    result, run_dir = estimator_demo
+    assert result.returncode == 0, result.stdout + result.stderr
+    settled = re.search(r'settled at t = ([0-9.]+) s \(simulation time\); final pointing '
+                        r'error ([0-9.]+) deg', result.stdout)
+    assert settled and float(settled.group(2)) < 0.1, result.stdout
+    assert 'attitude error against the truth: estimate rms' in result.stdout
+    png = (run_dir / 'plot.png').read_bytes()
+    # The wheels' row and the row of truth against measured against estimated.
+    assert (int.from_bytes(png[16:20], 'big'), int.from_bytes(png[20:24], 'big')) == \
+        (1300, 1600)
+    messages = read_bag(run_dir / 'bag')
+    n = len(messages['/attitude/quaternion'])
+    for topic in (*DETERMINISTIC_TOPICS, '/sensors/gyro', '/estimate/quaternion',
+                  '/estimate/body_rates'):
+        # In lockstep through the estimator: the gyro, the estimate and the controller's answer
+        # at every sample from t = 0.
+        assert [stamp_of(m) for _, m in messages[topic]] == \
+            [k * PERIOD_NS for k in range(n)], topic
+    trackers = messages['/sensors/star_tracker']
+    assert [stamp_of(m) for _, m in trackers] == \
+        [k * 200_000_000 for k in range(len(trackers))] and len(trackers) > 5 * 30
+
+    # The estimates are the ordering rule's on the recorded sensors, to the last bit: none was
+    # stale or lost in the live graph.
+    sensors = ESTIMATOR_SENSORS
+    inputs = OrderedEstimator(lambda: AttitudeEstimator(
+        sensors['gyro.angle_random_walk'], sensors['gyro.rate_random_walk'],
+        initial_quaternion=(0.0, 0.0, 0.0, 1.0)), sensors['star_tracker.mounting_quaternion'])
+    events = sorted([(stamp_of(m), 1, m) for _, m in trackers] +
+                    [(stamp_of(m), 0, m) for _, m in messages['/sensors/gyro']],
+                    key=lambda event: event[:2])
+    estimates = []
+    for stamp, is_tracker, m in events:
+        if is_tracker:
+            q = m.orientation
+            inputs.tracker(stamp, *checked_attitude((q.x, q.y, q.z, q.w),
+                                                    m.orientation_covariance))
+        else:
+            w = m.angular_velocity
+            estimates.append(inputs.gyro(stamp, (w.x, w.y, w.z)))
+    assert [(q.x, q.y, q.z, q.w) for q in (m.quaternion for _, m in
+                                           messages['/estimate/quaternion'])] == \
+        [e.quaternion for e in estimates]
+    assert [(v.x, v.y, v.z) for v in (m.vector for _, m in messages['/estimate/body_rates'])] \
+        == [e.body_rates for e in estimates]
+
+    # Close to the truth once the first tracker measurements are in, and the truth settled.
+    arcsec = math.degrees(1.0) * 3600
+    truth = [m.quaternion for _, m in messages['/attitude/quaternion']]
+    errors = [(Rotation.from_quat(e.quaternion).inv() *
+               Rotation.from_quat([q.x, q.y, q.z, q.w])).magnitude() * arcsec
+              for e, q in zip(estimates, truth)][50:]  # from t = 1 s
+    assert max(errors) < 120 and math.sqrt(sum(e * e for e in errors) / len(errors)) < 30
+    roll, pitch, yaw = (math.radians(v) for v in TARGET_DEG)
+    target = Rotation.from_euler('ZYX', [yaw, pitch, roll])
+    q = messages['/attitude/quaternion'][-1][1].quaternion
+    assert math.degrees((target.inv() * Rotation.from_quat([q.x, q.y, q.z, q.w])).magnitude()) \
+        < 0.1
 
 
 def test_last_sample_index_follows_the_plant_grid():

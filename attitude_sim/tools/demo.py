@@ -33,6 +33,21 @@ What it does, in order:
    both are, the settling time (the simulation time from which the slew stayed inside the band)
    and the final pointing error.
 
+With ``--estimator`` the loop closes on sensor data instead of the true state: the plant also
+has a gyro (at the publish rate: ``--publish-rate``, else :data:`ESTIMATOR_PUBLISH_RATE`, the
+configuration's own) and a star tracker (at :data:`TRACKER_RATE_HZ`, dividing it)
+with the noise, bias and mounting of :data:`ESTIMATOR_SENSORS`; ``attitude_estimator``
+(``use_sim_time``, the same parameter file and sensor values, and ``initial_quaternion`` the
+identity, the configuration's initial attitude, so that it answers from t = 0, the first tracker
+measurement correcting it from the next sample on) turns them into ``estimate/quaternion`` and
+``estimate/body_rates``; the controller is remapped onto those (``-r attitude/quaternion:=
+estimate/quaternion -r attitude/body_rates:=estimate/body_rates``). Still lockstep (the
+estimator answers every gyro sample with its stamp, the controller every estimate), and still
+bit-identical across runs. The bag holds ``sensors/*`` and ``estimate/*`` too, the plot shows
+truth against measured against estimated, and the report adds the estimate's error against the
+truth. The settling is then judged on the *true* pointing error (``attitude/quaternion``
+against the target), not the controller's ``slew/error``, which is relative to the estimate.
+
 Exit status 0 when the slew settled, 1 when it did not (or a process failed), 2 for bad
 arguments. ``ROS_DOMAIN_ID`` and discovery settings are the caller's.
 """
@@ -48,8 +63,10 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
-from attitude_sim.nodes.messages import nanoseconds_from_stamp, vector3_values
-from attitude_sim.tools.plot import plot_bag, PlotError
+from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values,
+                                         vector3_values)
+from attitude_sim.nodes.plant_parameters import attitude_from_parameters
+from attitude_sim.tools.plot import attitude_errors, plot_bag, PlotError, read_series
 from attitude_sim.tools.recorder import BagRecorder
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -96,6 +113,31 @@ PER_SAMPLE_TOPICS = {
     'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
 }
 PLANT_TOPICS = (*PER_SAMPLE_TOPICS['attitude_node'], '/attitude/markers', '/diagnostics')
+#: --estimator: the star tracker's rate (Hz of simulation time; must divide the publish rate).
+TRACKER_RATE_HZ = 5.0
+#: --estimator: the publish rate unless --publish-rate says (the configuration's own), Hz; the
+#: gyro samples at it.
+ESTIMATOR_PUBLISH_RATE = 50.0
+#: --estimator: the sensors, as parameters of both attitude_node and attitude_estimator (one
+#: name each, so both read the same values). A good MEMS gyro (ARW 0.17 deg/sqrt(h), bias 20-40
+#: deg/h) and a CubeSat star tracker (5 arcsec across, 40 about its boresight), turned 90 deg
+#: about body x (boresight, sensor +z, along body -y).
+ESTIMATOR_SENSORS = {
+    'sensors': ['gyro', 'star_tracker'],
+    'gyro.angle_random_walk': 5e-5,
+    'gyro.rate_random_walk': 1e-6,
+    'gyro.bias': [2e-4, -1.5e-4, 1e-4],
+    'star_tracker.rate': TRACKER_RATE_HZ,
+    'star_tracker.cross_boresight_noise_arcsec': 5.0,
+    'star_tracker.about_boresight_noise_arcsec': 40.0,
+    'star_tracker.mounting_quaternion': [0.7071067811865476, 0.0, 0.0, 0.7071067811865476],
+}
+#: --estimator: what the estimator and the plant's gyro add, one message per sample; and the
+#: topics published at the tracker's rate.
+ESTIMATOR_PER_SAMPLE_TOPICS = {'attitude_node': ('/sensors/gyro',),
+                               'attitude_estimator': ('/estimate/quaternion',
+                                                      '/estimate/body_rates')}
+TRACKER_TOPICS = ('/sensors/star_tracker',)
 
 
 class SettlingMonitor:
@@ -158,6 +200,9 @@ def _arguments(argv):
                              '%(default)s)')
     parser.add_argument('--wall-limit', type=float, default=DEFAULT_WALL_LIMIT_S,
                         help='give up after this much wall time, s (default: %(default)s)')
+    parser.add_argument('--estimator', action='store_true',
+                        help='close the loop on attitude_estimator (gyro and star tracker) '
+                             'instead of the true state')
     return parser.parse_args(argv)
 
 
@@ -173,6 +218,20 @@ def _run_directory(output_dir):
 
 def _ros_list(values):
     return '[' + ', '.join(repr(float(v)) for v in values) + ']'
+
+
+def _ros_value(value):
+    if isinstance(value, list):
+        return '[' + ', '.join(map(str, value)) + ']' if isinstance(value[0], str) else \
+            _ros_list(value)
+    return repr(value)
+
+
+def sensor_arguments(publish_rate):
+    """Return the ``-p`` arguments of the sensors of ``--estimator`` (the gyro at the rate)."""
+    values = {**ESTIMATOR_SENSORS, 'gyro.rate': float(publish_rate)}
+    return [argument for name, value in values.items()
+            for argument in ('-p', f'{name}:={_ros_value(value)}')]
 
 
 def last_sample_index(time_ns, publish_rate):
@@ -201,9 +260,23 @@ class Demo:
         self._rates, self._errors = {}, {}
         self._judged_ns = -1
         self._plant_status_ns = -1  # stamp of the plant's newest state status in the bag
+        # With the estimator the controller's slew/error is relative to the estimate: the
+        # settling is judged on the truth instead.
+        self._target = attitude_from_parameters(
+            None, [math.radians(v) for v in options.target_degrees])[0]
+        errors = {'/attitude/quaternion': self._on_attitude} if options.estimator else \
+            {'/slew/error': self._on_error}
         self.recorder = BagRecorder(self.node, run_dir / 'bag', observers={
-            '/attitude/body_rates': self._on_rates, '/slew/error': self._on_error,
+            '/attitude/body_rates': self._on_rates, **errors,
             '/diagnostics': self._on_diagnostics})
+        self.per_sample_topics = {name: list(topics)
+                                  for name, topics in PER_SAMPLE_TOPICS.items()}
+        self.plant_topics = list(PLANT_TOPICS)
+        if options.estimator:
+            for name, topics in ESTIMATOR_PER_SAMPLE_TOPICS.items():
+                self.per_sample_topics.setdefault(name, []).extend(topics)
+            self.plant_topics += [*ESTIMATOR_PER_SAMPLE_TOPICS['attitude_node'],
+                                  *TRACKER_TOPICS]
         self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
         self.plant_parameters = AsyncParameterClient(self.node, '/attitude_dynamics')
 
@@ -215,15 +288,27 @@ class Demo:
                  '-p', 'lockstep:=true', '-p', 'lockstep_inputs:=[wheels/command]',
                  '-p', 'publish_clock:=true',
                  '-p', 'start_paused:=true', '-p', f'sim_time_limit:={STRETCH_S!r}']
-        if self.options.publish_rate is not None:
-            plant += ['-p', f'publish_rate:={self.options.publish_rate!r}']
+        # The estimator's gyro samples at the publish rate, which must then be known here.
+        publish_rate = self.options.publish_rate or (
+            ESTIMATOR_PUBLISH_RATE if self.options.estimator else None)
+        if publish_rate is not None:
+            plant += ['-p', f'publish_rate:={publish_rate!r}']
         controller = ['-p', 'use_sim_time:=true', '-p', 'target_euler_321:=' + _ros_list(
             math.radians(v) for v in self.options.target_degrees)]
         if self.options.natural_frequency is not None:
             controller += ['-p', f'natural_frequency:={self.options.natural_frequency!r}']
         converter = ['-p', 'use_sim_time:=true', '-r', '~/quaternion_in:=/attitude/quaternion']
-        for name, arguments in (('attitude_node', plant), ('slew_controller', controller),
-                                ('conversion_node', converter)):
+        children = [('attitude_node', plant), ('slew_controller', controller),
+                    ('conversion_node', converter)]
+        if self.options.estimator:
+            sensors = sensor_arguments(publish_rate)
+            plant += sensors
+            controller += ['-r', 'attitude/quaternion:=estimate/quaternion',
+                           '-r', 'attitude/body_rates:=estimate/body_rates']
+            children.insert(1, ('attitude_estimator', [
+                '-p', 'use_sim_time:=true', *sensors,
+                '-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 1.0]']))
+        for name, arguments in children:
             executable = Path(get_package_prefix(PACKAGE)) / 'lib' / PACKAGE / name
             if not executable.is_file():
                 self._warn(f'{executable} is not installed; running without it')
@@ -268,13 +353,20 @@ class Demo:
     def graph_ready(self):
         """Return True when the plant, controller and converter are all connected."""
         node = self.node
-        if not self.recorder.matched(PLANT_TOPICS):
+        if not self.recorder.matched(self.plant_topics):
             return False
+        state = ('/estimate/quaternion', '/estimate/body_rates') if self.options.estimator \
+            else ('/attitude/quaternion', '/attitude/body_rates')
         if 'slew_controller' in self.processes and not (
                 node.count_publishers('/wheels/command') and
                 'attitude_dynamics' in self._subscribers('/wheels/command') and
-                all({'slew_controller'} <= self._subscribers(topic) for topic in (
-                    '/attitude/quaternion', '/attitude/body_rates', '/wheels/state'))):
+                all({'slew_controller'} <= self._subscribers(topic)
+                    for topic in (*state, '/wheels/state'))):
+            return False
+        if 'attitude_estimator' in self.processes and not (
+                self.recorder.matched(ESTIMATOR_PER_SAMPLE_TOPICS['attitude_estimator']) and
+                all({'attitude_estimator'} <= self._subscribers(topic)
+                    for topic in ('/sensors/gyro', '/sensors/star_tracker'))):
             return False
         if 'conversion_node' in self.processes and \
                 'attitude_converter' not in self._subscribers('/attitude/quaternion'):
@@ -319,8 +411,11 @@ class Demo:
         last whole second at or before ``end_ns``.
         """
         counts = self.recorder.counts
+        trackers = last_sample_index(end_ns, TRACKER_RATE_HZ) + 1 if self.options.estimator \
+            else 0
         return all(counts.get(topic, 0) >= samples for name in self.processes
-                   for topic in PER_SAMPLE_TOPICS[name]) and \
+                   for topic in self.per_sample_topics[name]) and \
+            all(counts.get(topic, 0) >= trackers for topic in TRACKER_TOPICS) and \
             self._plant_status_ns >= end_ns // 1_000_000_000 * 1_000_000_000
 
     # -- monitoring ---------------------------------------------------------------------------
@@ -331,6 +426,12 @@ class Demo:
     def _on_error(self, message):
         self._errors[nanoseconds_from_stamp(message.header.stamp)] = \
             math.sqrt(sum(v * v for v in vector3_values(message.vector)))
+
+    def _on_attitude(self, message):
+        stamp_ns = nanoseconds_from_stamp(message.header.stamp)
+        _, (angle,) = attitude_errors(([stamp_ns], [self._target]),
+                                      ([stamp_ns], [quaternion_values(message.quaternion)]))
+        self._errors[stamp_ns] = angle
 
     def _on_diagnostics(self, message):
         if any(status.name.endswith(': attitude plant') for status in message.status):
@@ -412,11 +513,31 @@ def _report(demo, run_dir, failed, options, simulated):
     counts = demo.recorder.counts
     print(f'  bag:  {run_dir / "bag"}  ({sum(counts.values())} messages on {len(counts)} '
           'topics)')
+    mounting = ESTIMATOR_SENSORS['star_tracker.mounting_quaternion'] if options.estimator \
+        else None
     try:
-        print(f'  plot: {plot_bag(run_dir / "bag", run_dir / "plot.png")}')
+        if options.estimator:
+            print(_estimation_report(run_dir / 'bag', mounting))
+        print(f'  plot: {plot_bag(run_dir / "bag", run_dir / "plot.png", None, mounting)}')
     except PlotError as error:
         print(f'  plot: not written: {error}')
     print(f'  logs: {run_dir}/*.log')
+
+
+def _estimation_report(bag, mounting):
+    """Return the report's line on the estimate's and the tracker's errors against the truth."""
+    series = read_series(bag)
+    truth = series['attitude/quaternion']
+    arcsec = math.degrees(1.0) * 3600.0
+    parts = []
+    for name, label, q_bs in (('estimate/quaternion', 'estimate', None),
+                              ('sensors/star_tracker', 'star tracker', mounting)):
+        times, angles = attitude_errors(truth, series[name], *([q_bs] if q_bs else []))
+        if angles:
+            rms = math.sqrt(sum(a * a for a in angles) / len(angles)) * arcsec
+            parts.append(f'{label} rms {rms:.1f} max {max(angles) * arcsec:.1f} arcsec over '
+                         f'{len(angles)} stamps')
+    return '  attitude error against the truth: ' + ('; '.join(parts) or 'none recorded')
 
 
 def main(args=None):

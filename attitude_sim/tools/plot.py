@@ -258,10 +258,11 @@ def _draw_estimation(axes, series, mounting, source):
              ('' if source else ', mounting assumed identity'), mounting,
              {'marker': '.', 'linestyle': 'none', 'markersize': 3}),
             ('estimate/quaternion', 'estimate', IDENTITY, {})):
-        times, angles = attitude_errors(truth, series[name], q_bs)
-        if times:
-            error.semilogy(times, [max(a * degrees, 1e-9) for a in angles], label=label,
-                           **style)
+        # An exact match (an estimate started from the true attitude) has no logarithm.
+        points = [(t, a * degrees) for t, a in zip(*attitude_errors(truth, series[name], q_bs))
+                  if a > 0.0]
+        if points:
+            error.semilogy(*zip(*points), label=label, **style)
             drawn = True
     if drawn:
         error.legend(loc='upper right', fontsize='small')
