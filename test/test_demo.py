@@ -22,7 +22,7 @@ import subprocess
 
 from attitude_sim.core.sensors import AttitudeEstimator
 from attitude_sim.nodes.estimator_inputs import checked_attitude, OrderedEstimator
-from attitude_sim.tools.demo import ESTIMATOR_SENSORS, last_sample_index, SettlingMonitor
+from attitude_sim.tools.demo import last_sample_index, SettlingMonitor
 import pytest
 from ros_harness import EXECUTABLES, INSTALL_ENV, ROOT, statuses
 from rosbags.highlevel import AnyReader
@@ -42,6 +42,7 @@ SAMPLE_TOPICS = ('/attitude/quaternion', '/attitude/euler', '/attitude/body_rate
 DETERMINISTIC_TOPICS = (*SAMPLE_TOPICS, '/wheels/command', '/slew/error',
                         '/attitude_converter/euler_out', '/attitude_converter/axis_angle_out')
 LAUNCH_FILE = ROOT / 'launch' / 'attitude_sim.launch.py'
+CONFIG = ROOT / 'config' / 'cubesat_adcs.yaml'
 
 
 @pytest.fixture(scope='module')
@@ -79,9 +80,10 @@ def test_demo_settles_and_says_where_everything_is(demos):
         assert f'bag:  {run_dir / "bag"}' in report and f'plot: {run_dir / "plot.png"}' in report
         png = (run_dir / 'plot.png').read_bytes()
         assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 50_000
-        # With the wheels' row of panels (speeds, applied torques).
+        # With the wheels' row of panels (speeds, applied torques) and the sensors' (truth
+        # against measured).
         assert (int.from_bytes(png[16:20], 'big'), int.from_bytes(png[20:24], 'big')) == \
-            (1300, 1300)
+            (1300, 1600)
 
 
 def test_demo_bag_holds_every_sample_answered_without_a_gap(demos):
@@ -177,13 +179,14 @@ def test_demo_on_the_estimator_settles_every_sample_answered_with_the_rules_esti
         # at every sample from t = 0.
         assert [stamp_of(m) for _, m in messages[topic]] == \
             [k * PERIOD_NS for k in range(n)], topic
+    # The tracker at its 5 Hz, but for its outages (the Sun in its exclusion cone).
     trackers = messages['/sensors/star_tracker']
-    assert [stamp_of(m) for _, m in trackers] == \
-        [k * 200_000_000 for k in range(len(trackers))] and len(trackers) > 5 * 30
+    stamps = [stamp_of(m) for _, m in trackers]
+    assert set(stamps) <= {k * 200_000_000 for k in range(n)} and len(stamps) > 5 * 10
 
     # The estimates are the ordering rule's on the recorded sensors, to the last bit: none was
     # stale or lost in the live graph.
-    sensors = ESTIMATOR_SENSORS
+    sensors = yaml.safe_load(CONFIG.read_text())['/**']['ros__parameters']
     inputs = OrderedEstimator(lambda: AttitudeEstimator(
         sensors['gyro.angle_random_walk'], sensors['gyro.rate_random_walk'],
         initial_quaternion=(0.0, 0.0, 0.0, 1.0)), sensors['star_tracker.mounting_quaternion'])

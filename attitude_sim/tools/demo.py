@@ -33,14 +33,15 @@ What it does, in order:
    both are, the settling time (the simulation time from which the slew stayed inside the band)
    and the final pointing error.
 
-With ``--estimator`` the loop closes on sensor data instead of the true state: the plant also
-has a gyro (at the publish rate: ``--publish-rate``, else :data:`ESTIMATOR_PUBLISH_RATE`, the
-configuration's own) and a star tracker (at :data:`TRACKER_RATE_HZ`, dividing it)
-with the noise, bias and mounting of :data:`ESTIMATOR_SENSORS`; ``attitude_estimator``
-(``use_sim_time``, the same parameter file and sensor values, and ``initial_quaternion`` the
-identity, the configuration's initial attitude, so that it answers from t = 0, the first tracker
-measurement correcting it from the next sample on) turns them into ``estimate/quaternion`` and
-``estimate/body_rates``; the controller is remapped onto those (``-r attitude/quaternion:=
+The configuration's sensors (gyro at the control rate, star tracker, magnetometer, sun sensor)
+publish on ``sensors/*`` and are recorded too: a stretch is complete once every output the
+plant's sensor statuses count is in the bag (with ``--publish-rate`` the gyro follows it). With
+``--estimator`` the loop closes on them instead of the true state: ``attitude_estimator``
+(``use_sim_time``, the same parameter file, so the sensors' own numbers, and
+``initial_quaternion`` the identity, the configuration's initial attitude, so that it answers
+from t = 0, the first tracker measurement correcting it from the next sample on) turns the gyro
+and the star tracker into ``estimate/quaternion`` and ``estimate/body_rates``; the controller is
+remapped onto those (``-r attitude/quaternion:=
 estimate/quaternion -r attitude/body_rates:=estimate/body_rates``). Still lockstep (the
 estimator answers every gyro sample with its stamp, the controller every estimate), and still
 bit-identical across runs. The bag holds ``sensors/*`` and ``estimate/*`` too, the plot shows
@@ -113,31 +114,10 @@ PER_SAMPLE_TOPICS = {
     'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
 }
 PLANT_TOPICS = (*PER_SAMPLE_TOPICS['attitude_node'], '/attitude/markers', '/diagnostics')
-#: --estimator: the star tracker's rate (Hz of simulation time; must divide the publish rate).
-TRACKER_RATE_HZ = 5.0
-#: --estimator: the publish rate unless --publish-rate says (the configuration's own), Hz; the
-#: gyro samples at it.
-ESTIMATOR_PUBLISH_RATE = 50.0
-#: --estimator: the sensors, as parameters of both attitude_node and attitude_estimator (one
-#: name each, so both read the same values). A good MEMS gyro (ARW 0.17 deg/sqrt(h), bias 20-40
-#: deg/h) and a CubeSat star tracker (5 arcsec across, 40 about its boresight), turned 90 deg
-#: about body x (boresight, sensor +z, along body -y).
-ESTIMATOR_SENSORS = {
-    'sensors': ['gyro', 'star_tracker'],
-    'gyro.angle_random_walk': 5e-5,
-    'gyro.rate_random_walk': 1e-6,
-    'gyro.bias': [2e-4, -1.5e-4, 1e-4],
-    'star_tracker.rate': TRACKER_RATE_HZ,
-    'star_tracker.cross_boresight_noise_arcsec': 5.0,
-    'star_tracker.about_boresight_noise_arcsec': 40.0,
-    'star_tracker.mounting_quaternion': [0.7071067811865476, 0.0, 0.0, 0.7071067811865476],
-}
-#: --estimator: what the estimator and the plant's gyro add, one message per sample; and the
-#: topics published at the tracker's rate.
-ESTIMATOR_PER_SAMPLE_TOPICS = {'attitude_node': ('/sensors/gyro',),
-                               'attitude_estimator': ('/estimate/quaternion',
-                                                      '/estimate/body_rates')}
-TRACKER_TOPICS = ('/sensors/star_tracker',)
+#: --estimator: the estimator's topics, one message per sample (its gyro is at the control rate).
+ESTIMATOR_TOPICS = ('/estimate/quaternion', '/estimate/body_rates')
+#: The estimator's inputs.
+ESTIMATOR_INPUTS = ('/sensors/gyro', '/sensors/star_tracker')
 
 
 class SettlingMonitor:
@@ -220,20 +200,6 @@ def _ros_list(values):
     return '[' + ', '.join(repr(float(v)) for v in values) + ']'
 
 
-def _ros_value(value):
-    if isinstance(value, list):
-        return '[' + ', '.join(map(str, value)) + ']' if isinstance(value[0], str) else \
-            _ros_list(value)
-    return repr(value)
-
-
-def sensor_arguments(publish_rate):
-    """Return the ``-p`` arguments of the sensors of ``--estimator`` (the gyro at the rate)."""
-    values = {**ESTIMATOR_SENSORS, 'gyro.rate': float(publish_rate)}
-    return [argument for name, value in values.items()
-            for argument in ('-p', f'{name}:={_ros_value(value)}')]
-
-
 def last_sample_index(time_ns, publish_rate):
     """Return the index of the last sample at or before ``time_ns`` (the plant's sample grid)."""
     # Samples lie on floor(k 1e9 / rate) ns: k is the largest with k 1e9 / rate < time_ns + 1.
@@ -260,6 +226,10 @@ class Demo:
         self._rates, self._errors = {}, {}
         self._judged_ns = -1
         self._plant_status_ns = -1  # stamp of the plant's newest state status in the bag
+        # Sensor name -> (the plant status it came with, the outputs it counts): the statuses
+        # of a simulated second follow the plant's own on /diagnostics.
+        self._sensor_outputs = {}
+        self.tracker_mounting = None
         # With the estimator the controller's slew/error is relative to the estimate: the
         # settling is judged on the truth instead.
         self._target = attitude_from_parameters(
@@ -269,14 +239,8 @@ class Demo:
         self.recorder = BagRecorder(self.node, run_dir / 'bag', observers={
             '/attitude/body_rates': self._on_rates, **errors,
             '/diagnostics': self._on_diagnostics})
-        self.per_sample_topics = {name: list(topics)
-                                  for name, topics in PER_SAMPLE_TOPICS.items()}
-        self.plant_topics = list(PLANT_TOPICS)
-        if options.estimator:
-            for name, topics in ESTIMATOR_PER_SAMPLE_TOPICS.items():
-                self.per_sample_topics.setdefault(name, []).extend(topics)
-            self.plant_topics += [*ESTIMATOR_PER_SAMPLE_TOPICS['attitude_node'],
-                                  *TRACKER_TOPICS]
+        self.per_sample_topics = {**PER_SAMPLE_TOPICS, 'attitude_estimator': ESTIMATOR_TOPICS}
+        self.plant_topics = [*PLANT_TOPICS, *(ESTIMATOR_INPUTS if options.estimator else ())]
         self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
         self.plant_parameters = AsyncParameterClient(self.node, '/attitude_dynamics')
 
@@ -288,11 +252,10 @@ class Demo:
                  '-p', 'lockstep:=true', '-p', 'lockstep_inputs:=[wheels/command]',
                  '-p', 'publish_clock:=true',
                  '-p', 'start_paused:=true', '-p', f'sim_time_limit:={STRETCH_S!r}']
-        # The estimator's gyro samples at the publish rate, which must then be known here.
-        publish_rate = self.options.publish_rate or (
-            ESTIMATOR_PUBLISH_RATE if self.options.estimator else None)
-        if publish_rate is not None:
-            plant += ['-p', f'publish_rate:={publish_rate!r}']
+        if self.options.publish_rate is not None:
+            # The gyro samples at the control rate: the estimator answers each state.
+            plant += ['-p', f'publish_rate:={self.options.publish_rate!r}',
+                      '-p', f'gyro.rate:={self.options.publish_rate!r}']
         controller = ['-p', 'use_sim_time:=true', '-p', 'target_euler_321:=' + _ros_list(
             math.radians(v) for v in self.options.target_degrees)]
         if self.options.natural_frequency is not None:
@@ -301,13 +264,10 @@ class Demo:
         children = [('attitude_node', plant), ('slew_controller', controller),
                     ('conversion_node', converter)]
         if self.options.estimator:
-            sensors = sensor_arguments(publish_rate)
-            plant += sensors
             controller += ['-r', 'attitude/quaternion:=estimate/quaternion',
                            '-r', 'attitude/body_rates:=estimate/body_rates']
             children.insert(1, ('attitude_estimator', [
-                '-p', 'use_sim_time:=true', *sensors,
-                '-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 1.0]']))
+                '-p', 'use_sim_time:=true', '-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 1.0]']))
         for name, arguments in children:
             executable = Path(get_package_prefix(PACKAGE)) / 'lib' / PACKAGE / name
             if not executable.is_file():
@@ -364,9 +324,9 @@ class Demo:
                     for topic in (*state, '/wheels/state'))):
             return False
         if 'attitude_estimator' in self.processes and not (
-                self.recorder.matched(ESTIMATOR_PER_SAMPLE_TOPICS['attitude_estimator']) and
+                self.recorder.matched(ESTIMATOR_TOPICS) and
                 all({'attitude_estimator'} <= self._subscribers(topic)
-                    for topic in ('/sensors/gyro', '/sensors/star_tracker'))):
+                    for topic in ESTIMATOR_INPUTS)):
             return False
         if 'conversion_node' in self.processes and \
                 'attitude_converter' not in self._subscribers('/attitude/quaternion'):
@@ -407,16 +367,18 @@ class Demo:
         """
         Return True when the bag has a stretch's every message.
 
-        ``samples`` messages on every per-sample topic, and the plant's state status of the
-        last whole second at or before ``end_ns``.
+        ``samples`` messages on every per-sample topic, the plant's state status of the last
+        whole second at or before ``end_ns`` and the sensor statuses that follow it, and every
+        sensor output they count (the sensors' rates and outages are theirs: counted, not
+        computed here).
         """
         counts = self.recorder.counts
-        trackers = last_sample_index(end_ns, TRACKER_RATE_HZ) + 1 if self.options.estimator \
-            else 0
+        second_ns = end_ns // 1_000_000_000 * 1_000_000_000
         return all(counts.get(topic, 0) >= samples for name in self.processes
                    for topic in self.per_sample_topics[name]) and \
-            all(counts.get(topic, 0) >= trackers for topic in TRACKER_TOPICS) and \
-            self._plant_status_ns >= end_ns // 1_000_000_000 * 1_000_000_000
+            self._plant_status_ns >= second_ns and \
+            all(status_ns >= second_ns and counts.get(f'/sensors/{name}', 0) >= outputs
+                for name, (status_ns, outputs) in self._sensor_outputs.items())
 
     # -- monitoring ---------------------------------------------------------------------------
     def _on_rates(self, message):
@@ -434,9 +396,14 @@ class Demo:
         self._errors[stamp_ns] = angle
 
     def _on_diagnostics(self, message):
-        if any(status.name.endswith(': attitude plant') for status in message.status):
-            self._plant_status_ns = max(self._plant_status_ns,
-                                        nanoseconds_from_stamp(message.header.stamp))
+        for status in message.status:
+            if status.name.endswith(': attitude plant'):
+                self._plant_status_ns = max(self._plant_status_ns,
+                                            nanoseconds_from_stamp(message.header.stamp))
+            elif ': sensor ' in status.name and status.hardware_id == '/attitude_dynamics':
+                outputs = next(int(kv.value) for kv in status.values if kv.key == 'outputs')
+                self._sensor_outputs[status.name.rpartition(' ')[2]] = \
+                    (self._plant_status_ns, outputs)
 
     def judge(self, until_ns):
         """Feed the monitor every sample up to ``until_ns``, in stamp order; return settled."""
@@ -464,6 +431,8 @@ def run(options):
                   file=sys.stderr)
             return 1
         rate = demo.plant_parameter('publish_rate')
+        # For the plot: the bag holds the tracker's mounting only with TF (or the estimator).
+        demo.tracker_mounting = demo.plant_parameter('star_tracker.mounting_quaternion')
         time.sleep(MATCH_MARGIN_S)
         phases['start-up'], mark = time.monotonic() - mark, time.monotonic()
         deadline = mark + options.wall_limit
@@ -513,8 +482,7 @@ def _report(demo, run_dir, failed, options, simulated):
     counts = demo.recorder.counts
     print(f'  bag:  {run_dir / "bag"}  ({sum(counts.values())} messages on {len(counts)} '
           'topics)')
-    mounting = ESTIMATOR_SENSORS['star_tracker.mounting_quaternion'] if options.estimator \
-        else None
+    mounting = demo.tracker_mounting
     try:
         if options.estimator:
             print(_estimation_report(run_dir / 'bag', mounting))
