@@ -47,9 +47,10 @@ Bad input is dropped with a throttled warning and counted (``gyro_dropped``,
 "no data" (REP 145: covariance element 0 = -1), a zero quaternion, an orientation covariance
 that is not symmetric positive definite (a noise-free tracker publishes zeros: give it noise).
 
-Restarts: ``~/reset`` (``std_srvs/Trigger``) restarts the filter uninitialised. Stamps going
-back on either topic (the plant's ``~/reset`` goes back to t = 0) restart it too, logged once
-per restart, and the message is taken as the first of the new run.
+Restarts: ``~/reset`` (``std_srvs/Trigger``) restarts the filter uninitialised (from
+``initial_quaternion`` when that is set), forgetting held measurements; the counts are kept.
+Stamps going back on either topic (the plant's ``~/reset`` goes back to t = 0) restart it too,
+logged once per restart, and the message is taken as the first of the new run.
 
 Parameters: the sensors' own, under their names, so one parameter file configures the plant
 and the estimator: ``gyro.angle_random_walk`` and ``gyro.rate_random_walk`` (the filter's
