@@ -285,17 +285,21 @@ def test_the_node_converges_recovers_the_bias_and_survives_bad_messages():
             future = reset.call_async(Trigger.Request())
             spin_until(executor, future.done, DEADLINE_S, 'the reset')
             assert future.result().success
+            # ~/reset, then a gyro sample stamped back at t = 0 (a plant reset): two restarts,
+            # and no estimate until a tracker measurement comes again.
             last = items[-1][1] + 20_000_000
             publishers['gyro'].publish(_imu('gyro', ('gyro', last, RATE)))
+            publishers['gyro'].publish(_imu('gyro', ('gyro', 0, RATE)))
             spin_until(executor, lambda: any(
-                status_values(s).get('resets') == '1' and status_values(s).get(
-                    'gyro_used') == str(reference_inputs.counts['gyro_used'] + 1) for s in
+                status_values(s).get('resets') == '2' and status_values(s).get(
+                    'gyro_used') == str(reference_inputs.counts['gyro_used'] + 2) for s in
                 statuses(got.messages['/diagnostics'], 'attitude estimator')),
-                DEADLINE_S, 'the reset in the diagnostics')
+                DEADLINE_S, 'the restarts in the diagnostics')
     finally:
         returncode, _, err = stop(process)
     assert_clean_exit(returncode, err)
     assert 'dropped' in err  # the throttled warnings
+    assert err.count('filter restarted') == 2 and 'gyro stamps went back' in err
 
     # Exactly the rule's estimates, stamps and frames: nothing lost, nothing added.
     quaternions = got.messages['estimate/quaternion']
