@@ -41,13 +41,13 @@ plant's sensor statuses count is in the bag (with ``--publish-rate`` the gyro fo
 ``initial_quaternion`` the identity, the configuration's initial attitude, so that it answers
 from t = 0, the first tracker measurement correcting it from the next sample on) turns the gyro
 and the star tracker into ``estimate/quaternion`` and ``estimate/body_rates``; the controller is
-remapped onto those (``-r attitude/quaternion:=
-estimate/quaternion -r attitude/body_rates:=estimate/body_rates``). Still lockstep (the
-estimator answers every gyro sample with its stamp, the controller every estimate), and still
-bit-identical across runs. The bag holds ``sensors/*`` and ``estimate/*`` too, the plot shows
-truth against measured against estimated, and the report adds the estimate's error against the
-truth. The settling is then judged on the *true* pointing error (``attitude/quaternion``
-against the target), not the controller's ``slew/error``, which is relative to the estimate.
+remapped onto those (``-r attitude/quaternion:=estimate/quaternion -r
+attitude/body_rates:=estimate/body_rates``). Still lockstep (the estimator answers every gyro
+sample with its stamp, the controller every estimate), and still bit-identical across runs. The
+bag holds ``estimate/*`` too, the plot shows truth against measured against estimated, and the
+report adds the estimate's error against the truth. The settling is then judged on the *true*
+pointing error (``attitude/quaternion`` against the target), not the controller's
+``slew/error``, which is relative to the estimate.
 
 Exit status 0 when the slew settled, 1 when it did not (or a process failed), 2 for bad
 arguments. ``ROS_DOMAIN_ID`` and discovery settings are the caller's.
