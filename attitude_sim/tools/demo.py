@@ -33,6 +33,22 @@ What it does, in order:
    both are, the settling time (the simulation time from which the slew stayed inside the band)
    and the final pointing error.
 
+The configuration's sensors (gyro at the control rate, star tracker, magnetometer, sun sensor)
+publish on ``sensors/*`` and are recorded too: a stretch is complete once every output the
+plant's sensor statuses count is in the bag (with ``--publish-rate`` the gyro follows it). With
+``--estimator`` the loop closes on them instead of the true state: ``attitude_estimator``
+(``use_sim_time``, the same parameter file, so the sensors' own numbers, and
+``initial_quaternion`` the identity, the configuration's initial attitude, so that it answers
+from t = 0, the first tracker measurement correcting it from the next sample on) turns the gyro
+and the star tracker into ``estimate/quaternion`` and ``estimate/body_rates``; the controller is
+remapped onto those (``-r attitude/quaternion:=estimate/quaternion -r
+attitude/body_rates:=estimate/body_rates``). Still lockstep (the estimator answers every gyro
+sample with its stamp, the controller every estimate), and still bit-identical across runs. The
+bag holds ``estimate/*`` too, the plot shows truth against measured against estimated, and the
+report adds the estimate's error against the truth. The settling is then judged on the *true*
+pointing error (``attitude/quaternion`` against the target), not the controller's
+``slew/error``, which is relative to the estimate.
+
 Exit status 0 when the slew settled, 1 when it did not (or a process failed), 2 for bad
 arguments. ``ROS_DOMAIN_ID`` and discovery settings are the caller's.
 """
@@ -48,8 +64,10 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
-from attitude_sim.nodes.messages import nanoseconds_from_stamp, vector3_values
-from attitude_sim.tools.plot import plot_bag, PlotError
+from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values,
+                                         vector3_values)
+from attitude_sim.nodes.plant_parameters import attitude_from_parameters
+from attitude_sim.tools.plot import attitude_errors, plot_bag, PlotError, read_series
 from attitude_sim.tools.recorder import BagRecorder
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -96,6 +114,10 @@ PER_SAMPLE_TOPICS = {
     'conversion_node': ('/attitude_converter/euler_out', '/attitude_converter/axis_angle_out'),
 }
 PLANT_TOPICS = (*PER_SAMPLE_TOPICS['attitude_node'], '/attitude/markers', '/diagnostics')
+#: --estimator: the estimator's topics, one message per sample (its gyro is at the control rate).
+ESTIMATOR_TOPICS = ('/estimate/quaternion', '/estimate/body_rates')
+#: The estimator's inputs.
+ESTIMATOR_INPUTS = ('/sensors/gyro', '/sensors/star_tracker')
 
 
 class SettlingMonitor:
@@ -158,6 +180,9 @@ def _arguments(argv):
                              '%(default)s)')
     parser.add_argument('--wall-limit', type=float, default=DEFAULT_WALL_LIMIT_S,
                         help='give up after this much wall time, s (default: %(default)s)')
+    parser.add_argument('--estimator', action='store_true',
+                        help='close the loop on attitude_estimator (gyro and star tracker) '
+                             'instead of the true state')
     return parser.parse_args(argv)
 
 
@@ -201,9 +226,21 @@ class Demo:
         self._rates, self._errors = {}, {}
         self._judged_ns = -1
         self._plant_status_ns = -1  # stamp of the plant's newest state status in the bag
+        # Sensor name -> (the plant status it came with, the outputs it counts): the statuses
+        # of a simulated second follow the plant's own on /diagnostics.
+        self._sensor_outputs = {}
+        self.tracker_mounting = None
+        # With the estimator the controller's slew/error is relative to the estimate: the
+        # settling is judged on the truth instead.
+        self._target = attitude_from_parameters(
+            None, [math.radians(v) for v in options.target_degrees])[0]
+        errors = {'/attitude/quaternion': self._on_attitude} if options.estimator else \
+            {'/slew/error': self._on_error}
         self.recorder = BagRecorder(self.node, run_dir / 'bag', observers={
-            '/attitude/body_rates': self._on_rates, '/slew/error': self._on_error,
+            '/attitude/body_rates': self._on_rates, **errors,
             '/diagnostics': self._on_diagnostics})
+        self.per_sample_topics = {**PER_SAMPLE_TOPICS, 'attitude_estimator': ESTIMATOR_TOPICS}
+        self.plant_topics = [*PLANT_TOPICS, *(ESTIMATOR_INPUTS if options.estimator else ())]
         self.pause = self.node.create_client(SetBool, '/attitude_dynamics/pause')
         self.plant_parameters = AsyncParameterClient(self.node, '/attitude_dynamics')
 
@@ -216,14 +253,22 @@ class Demo:
                  '-p', 'publish_clock:=true',
                  '-p', 'start_paused:=true', '-p', f'sim_time_limit:={STRETCH_S!r}']
         if self.options.publish_rate is not None:
-            plant += ['-p', f'publish_rate:={self.options.publish_rate!r}']
+            # The gyro samples at the control rate: the estimator answers each state.
+            plant += ['-p', f'publish_rate:={self.options.publish_rate!r}',
+                      '-p', f'gyro.rate:={self.options.publish_rate!r}']
         controller = ['-p', 'use_sim_time:=true', '-p', 'target_euler_321:=' + _ros_list(
             math.radians(v) for v in self.options.target_degrees)]
         if self.options.natural_frequency is not None:
             controller += ['-p', f'natural_frequency:={self.options.natural_frequency!r}']
         converter = ['-p', 'use_sim_time:=true', '-r', '~/quaternion_in:=/attitude/quaternion']
-        for name, arguments in (('attitude_node', plant), ('slew_controller', controller),
-                                ('conversion_node', converter)):
+        children = [('attitude_node', plant), ('slew_controller', controller),
+                    ('conversion_node', converter)]
+        if self.options.estimator:
+            controller += ['-r', 'attitude/quaternion:=estimate/quaternion',
+                           '-r', 'attitude/body_rates:=estimate/body_rates']
+            children.insert(1, ('attitude_estimator', [
+                '-p', 'use_sim_time:=true', '-p', 'initial_quaternion:=[0.0, 0.0, 0.0, 1.0]']))
+        for name, arguments in children:
             executable = Path(get_package_prefix(PACKAGE)) / 'lib' / PACKAGE / name
             if not executable.is_file():
                 self._warn(f'{executable} is not installed; running without it')
@@ -268,13 +313,20 @@ class Demo:
     def graph_ready(self):
         """Return True when the plant, controller and converter are all connected."""
         node = self.node
-        if not self.recorder.matched(PLANT_TOPICS):
+        if not self.recorder.matched(self.plant_topics):
             return False
+        state = ('/estimate/quaternion', '/estimate/body_rates') if self.options.estimator \
+            else ('/attitude/quaternion', '/attitude/body_rates')
         if 'slew_controller' in self.processes and not (
                 node.count_publishers('/wheels/command') and
                 'attitude_dynamics' in self._subscribers('/wheels/command') and
-                all({'slew_controller'} <= self._subscribers(topic) for topic in (
-                    '/attitude/quaternion', '/attitude/body_rates', '/wheels/state'))):
+                all({'slew_controller'} <= self._subscribers(topic)
+                    for topic in (*state, '/wheels/state'))):
+            return False
+        if 'attitude_estimator' in self.processes and not (
+                self.recorder.matched(ESTIMATOR_TOPICS) and
+                all({'attitude_estimator'} <= self._subscribers(topic)
+                    for topic in ESTIMATOR_INPUTS)):
             return False
         if 'conversion_node' in self.processes and \
                 'attitude_converter' not in self._subscribers('/attitude/quaternion'):
@@ -315,13 +367,18 @@ class Demo:
         """
         Return True when the bag has a stretch's every message.
 
-        ``samples`` messages on every per-sample topic, and the plant's state status of the
-        last whole second at or before ``end_ns``.
+        ``samples`` messages on every per-sample topic, the plant's state status of the last
+        whole second at or before ``end_ns`` and the sensor statuses that follow it, and every
+        sensor output they count (the sensors' rates and outages are theirs: counted, not
+        computed here).
         """
         counts = self.recorder.counts
+        second_ns = end_ns // 1_000_000_000 * 1_000_000_000
         return all(counts.get(topic, 0) >= samples for name in self.processes
-                   for topic in PER_SAMPLE_TOPICS[name]) and \
-            self._plant_status_ns >= end_ns // 1_000_000_000 * 1_000_000_000
+                   for topic in self.per_sample_topics[name]) and \
+            self._plant_status_ns >= second_ns and \
+            all(status_ns >= second_ns and counts.get(f'/sensors/{name}', 0) >= outputs
+                for name, (status_ns, outputs) in self._sensor_outputs.items())
 
     # -- monitoring ---------------------------------------------------------------------------
     def _on_rates(self, message):
@@ -332,10 +389,21 @@ class Demo:
         self._errors[nanoseconds_from_stamp(message.header.stamp)] = \
             math.sqrt(sum(v * v for v in vector3_values(message.vector)))
 
+    def _on_attitude(self, message):
+        stamp_ns = nanoseconds_from_stamp(message.header.stamp)
+        _, (angle,) = attitude_errors(([stamp_ns], [self._target]),
+                                      ([stamp_ns], [quaternion_values(message.quaternion)]))
+        self._errors[stamp_ns] = angle
+
     def _on_diagnostics(self, message):
-        if any(status.name.endswith(': attitude plant') for status in message.status):
-            self._plant_status_ns = max(self._plant_status_ns,
-                                        nanoseconds_from_stamp(message.header.stamp))
+        for status in message.status:
+            if status.name.endswith(': attitude plant'):
+                self._plant_status_ns = max(self._plant_status_ns,
+                                            nanoseconds_from_stamp(message.header.stamp))
+            elif ': sensor ' in status.name and status.hardware_id == '/attitude_dynamics':
+                outputs = next(int(kv.value) for kv in status.values if kv.key == 'outputs')
+                self._sensor_outputs[status.name.rpartition(' ')[2]] = \
+                    (self._plant_status_ns, outputs)
 
     def judge(self, until_ns):
         """Feed the monitor every sample up to ``until_ns``, in stamp order; return settled."""
@@ -363,6 +431,8 @@ def run(options):
                   file=sys.stderr)
             return 1
         rate = demo.plant_parameter('publish_rate')
+        # For the plot: the bag holds the tracker's mounting only with TF (or the estimator).
+        demo.tracker_mounting = demo.plant_parameter('star_tracker.mounting_quaternion')
         time.sleep(MATCH_MARGIN_S)
         phases['start-up'], mark = time.monotonic() - mark, time.monotonic()
         deadline = mark + options.wall_limit
@@ -412,11 +482,30 @@ def _report(demo, run_dir, failed, options, simulated):
     counts = demo.recorder.counts
     print(f'  bag:  {run_dir / "bag"}  ({sum(counts.values())} messages on {len(counts)} '
           'topics)')
+    mounting = demo.tracker_mounting
     try:
-        print(f'  plot: {plot_bag(run_dir / "bag", run_dir / "plot.png")}')
+        if options.estimator:
+            print(_estimation_report(run_dir / 'bag', mounting))
+        print(f'  plot: {plot_bag(run_dir / "bag", run_dir / "plot.png", None, mounting)}')
     except PlotError as error:
         print(f'  plot: not written: {error}')
     print(f'  logs: {run_dir}/*.log')
+
+
+def _estimation_report(bag, mounting):
+    """Return the report's line on the estimate's and the tracker's errors against the truth."""
+    series = read_series(bag)
+    truth = series['attitude/quaternion']
+    arcsec = math.degrees(1.0) * 3600.0
+    parts = []
+    for name, label, q_bs in (('estimate/quaternion', 'estimate', None),
+                              ('sensors/star_tracker', 'star tracker', mounting)):
+        times, angles = attitude_errors(truth, series[name], *([q_bs] if q_bs else []))
+        if angles:
+            rms = math.sqrt(sum(a * a for a in angles) / len(angles)) * arcsec
+            parts.append(f'{label} rms {rms:.1f} max {max(angles) * arcsec:.1f} arcsec over '
+                         f'{len(angles)} stamps')
+    return '  attitude error against the truth: ' + ('; '.join(parts) or 'none recorded')
 
 
 def main(args=None):
