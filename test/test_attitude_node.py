@@ -257,3 +257,25 @@ def test_empty_arrays_survive_any_number_of_dump_and_reload_cycles(tmp_path):
                 assert parameter.value == [] and \
                     parameter.type_ != Parameter.Type.STRING, (dumped, name, parameter.value)
             node.destroy_node()
+
+
+def test_a_command_sent_before_the_one_in_force_is_stale_whatever_its_arrival():
+    # What reliable delivery does after a flood (the backlog trails in behind a newer command
+    # from another publisher), made deterministic: the node hands each message with its DDS
+    # source timestamp to the torque input's sending order.
+    with ros_context() as (context, executor):
+        node = plant(context, start_paused=True)
+        torque = next(i for i in node._inputs if i.topic == 'torque')
+
+        def arrive(z, sent_ns):
+            message = Vector3Stamped()
+            message.vector.z = z
+            node._on_command(torque, message, {'source_timestamp': sent_ns})
+
+        arrive(0.5, 2_000)
+        arrive(9.0, 1_000)  # sent earlier, arrived later: dropped
+        assert node._simulator.applied_torque()[0] == (0.0, 0.0, 0.5)
+        assert dict(torque.counts())['torque_commands_stale'] == '1'
+        arrive(-0.5, 3_000)
+        assert node._simulator.applied_torque()[0] == (0.0, 0.0, -0.5)
+        node.destroy_node()

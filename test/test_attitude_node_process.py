@@ -19,8 +19,9 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
-from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, ROOT, ros_context, spin_until,
-                         stamp_ns, start_executable, status_values, statuses, stop, TRACEBACK)
+from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, RELIABLE, ROOT, ros_context,
+                         spin_until, stamp_ns, start_executable, status_values, statuses, stop,
+                         TRACEBACK)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
 
@@ -303,7 +304,9 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
     # third sends zero torque. With I = identity, dw/dt = M: once the zero command is in force
     # the body rates stay constant, and any flood message applied after it would show. Reliable
     # delivery retransmits the floods' backlog after they stop, out of the order of sending;
-    # the plant keeps the command sent last (DDS source timestamps).
+    # the plant keeps the command sent last (DDS source timestamps). Samples are told apart by
+    # when the plant published them (their source timestamps, the same machine clock as the
+    # commands'), not by when this process got them: on a loaded machine it gets them late.
     process = start_executable('attitude_node', '-p', 'inertia:=[1.0, 1.0, 1.0]',
                                '-p', 'publish_rate:=100.0', '-p', 'real_time_factor:=1.0')
     contexts = [rclpy.Context() for _ in range(3)]
@@ -315,28 +318,35 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
         with ros_context() as (context, executor):
             probe = rclpy.create_node('probe', context=context)
             executor.add_node(probe)
-            got = Collector(probe, {'attitude/body_rates': Vector3Stamped})
+            samples = []  # (published at, ns of the machine clock; body rates)
+            reader = probe.create_subscription(
+                Vector3Stamped, 'attitude/body_rates',
+                lambda message, info: samples.append((info['source_timestamp'],
+                                                      vector3(message))), RELIABLE)
             spin_until(executor, lambda: all(p.get_subscription_count() > 0 for p in publishers)
-                       and got.count('attitude/body_rates') > 0, DEADLINE_S, 'matched both ways')
+                       and reader.get_publisher_count() > 0 and samples, DEADLINE_S,
+                       'matched both ways')
             flood, final = Vector3Stamped(), Vector3Stamped()
             flood.vector.x, flood.vector.y = 0.01, -0.02
             for round_ in range(3):
+                flood_sent_ns = time.time_ns()
                 for sent in range(5000):
                     flood.vector.z = 0.001 * (sent % 7)
                     publishers[sent % 2].publish(flood)
                     if sent % 200 == 0:
                         executor.spin_once(timeout_sec=0)
+                final_sent_ns = time.time_ns()
                 publishers[2].publish(final)
-                sent_at = got.count('attitude/body_rates')
-                spin_until(executor, lambda: got.count('attitude/body_rates') > sent_at + 150,
-                           30, 'samples after the final command')
-                rates = [vector3(m) for m in got.messages['attitude/body_rates'][sent_at:]]
-                # In force within 50 samples (0.5 s; the bench measures the latency) ...
-                settled = next((k for k in range(len(rates) - 1) if rates[k] == rates[k + 1]),
-                               None)
-                assert settled is not None and settled < 50, (round_, settled)
+                # In force within 200 samples of its sending (2 s at this rate: generous for a
+                # loaded machine; the bench measures the latency) ...
+                in_force_ns = final_sent_ns + 2_000_000_000
+                spin_until(executor, lambda: sum(t >= in_force_ns for t, _ in samples) >= 100,
+                           DEADLINE_S, 'samples after the final command')
+                after = [rates for t, rates in samples if t >= in_force_ns]
                 # ... and nothing sent before it ever replaces it.
-                assert set(rates[settled:]) == {rates[settled]}, round_
+                assert set(after) == {after[0]}, round_
+                before = [rates for t, rates in samples if t < flood_sent_ns]
+                assert after[0] != before[-1], round_  # the flood acted before it
     finally:
         for context in contexts:
             rclpy.try_shutdown(context=context)
