@@ -77,11 +77,17 @@ def test_an_off_grid_sensor_rate_keeps_the_truth_accurate_and_on_its_grid():
 
 def test_rate_changes_move_the_grid_from_the_given_time_and_refusals_change_nothing():
     suite = SensorSuite([Gyro(rate_hz=100)], 100)
-    assert suite.set_sensor_rate('gyro', 200, after_ns=0) == 200
-    assert suite.set_publish_rate(10, after_ns=0) == 200
+    assert suite.set_rates(0, gyro=200) == 200
+    assert suite.set_rates(0, publish_rate=10) == 200
     with pytest.raises(SampleRateError):
-        suite.set_sensor_rate('gyro', 0.3, after_ns=0)
+        suite.set_rates(0, gyro=0.3)
     assert suite.sample_rate == 200 and suite['gyro'].rate == 200
+    # Both at once: a 7001 Hz gyro with publish_rate 10 Hz needs 70 kHz (refused); together with
+    # publish_rate 7001 Hz it does not pass through that combination.
+    with pytest.raises(SampleRateError):
+        suite.set_rates(0, gyro=7001)
+    assert suite.set_rates(0, publish_rate=7001, gyro=7001) == 7001
+    assert suite['gyro'].rate == 7001
 
 
 def test_the_truth_the_sensors_see_turns_the_field_into_inertial_axes_and_has_the_sun():

@@ -187,11 +187,8 @@ class AttitudeNode(Node):
                 simulator.set_publish_rate(sample_rate)
         for name, value in changes.items():
             if name == 'publish_rate':
-                if sensors is None:
+                if sensors is None:  # with sensors: their sample rate, set above
                     simulator.set_publish_rate(value)
-                else:
-                    simulator.set_publish_rate(
-                        sensors.set_publish_rate(value, simulator.resample_after_ns))
                 self._set_pace(self._pacer.real_time_factor)
             elif name == 'real_time_factor':
                 self._set_pace(value)

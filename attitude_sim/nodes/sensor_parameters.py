@@ -221,15 +221,16 @@ def apply_sensor_changes(suite, values, changes, after_ns):
     Hand accepted run-time changes to the sensors that are on; return the new sample rate.
 
     ``values`` are the current values (changes included); ``after_ns`` the instant a new rate
-    starts after. Returns None when no rate changed.
+    starts after. ``publish_rate`` and the sensor rates change together (one combination, as
+    validated). Returns None when no rate changed.
     """
-    sample_rate, refault = None, set()
+    rates, refault = {}, set()
     for key, value in changes.items():
         name, _, field = key.partition('.')
         if name not in SENSORS or name not in values['sensors']:
             continue
         if field == 'rate':
-            sample_rate = suite.set_sensor_rate(name, value, after_ns)
+            rates[name] = value
         elif field.startswith('fault'):
             refault.add(name)
         else:
@@ -239,7 +240,9 @@ def apply_sensor_changes(suite, values, changes, after_ns):
         sensor.clear_faults()
         for fault in sensor_faults(values, name):
             sensor.inject_fault(fault)
-    return sample_rate
+    if rates or 'publish_rate' in changes:
+        return suite.set_rates(after_ns, changes.get('publish_rate'), **rates)
+    return None
 
 
 def sensor_mounts(values):

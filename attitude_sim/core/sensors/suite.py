@@ -108,25 +108,21 @@ class SensorSuite:
         """Return the sensor called ``name``."""
         return self._scheduler[name]
 
-    def set_publish_rate(self, publish_rate, after_ns):
+    def set_rates(self, after_ns, publish_rate=None, **sensor_rates):
         """
-        Publish the truth at ``publish_rate`` Hz from the first of its instants after ``after_ns``.
+        Change the truth's and the sensors' rates, from their first instants after ``after_ns``.
 
-        Returns the new :attr:`sample_rate` (the simulator's; refused rates change nothing).
+        ``publish_rate`` (Hz, None: unchanged) and ``sensor_rates`` (name -> Hz) are checked as
+        one combination, so changing both at once never passes through a refused one. Returns
+        the new :attr:`sample_rate` (the simulator's; refused rates change nothing).
         """
-        self.sample_rate = plant_sample_rate(publish_rate, self._rates())
-        self._publish_rate = publish_rate
-        self._truth_grid.set_rate(publish_rate, after_ns)
-        return self.sample_rate
-
-    def set_sensor_rate(self, name, rate_hz, after_ns):
-        """
-        Sample sensor ``name`` at ``rate_hz`` from its first instant after ``after_ns``.
-
-        Returns the new :attr:`sample_rate` (refused rates change nothing).
-        """
-        self.sample_rate = plant_sample_rate(self._publish_rate, self._rates(**{name: rate_hz}))
-        self._scheduler[name].set_rate(rate_hz, after_ns)
+        publish_rate = self._publish_rate if publish_rate is None else publish_rate
+        self.sample_rate = plant_sample_rate(publish_rate, self._rates(**sensor_rates))
+        if publish_rate != self._publish_rate:
+            self._publish_rate = publish_rate
+            self._truth_grid.set_rate(publish_rate, after_ns)
+        for name, rate_hz in sensor_rates.items():
+            self._scheduler[name].set_rate(rate_hz, after_ns)
         return self.sample_rate
 
     def reset(self):
