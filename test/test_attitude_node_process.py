@@ -16,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
+from rclpy.duration import Duration
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
@@ -326,6 +327,12 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
             spin_until(executor, lambda: all(p.get_subscription_count() > 0 for p in publishers)
                        and reader.get_publisher_count() > 0 and samples, DEADLINE_S,
                        'matched both ways')
+            # A publisher that sees the plant is not yet seen by it: a volatile reader that
+            # matches a writer later skips what it sent before. A zero torque (no change at
+            # rest) from each, acknowledged by the plant, proves the plant reads every one.
+            for publisher in publishers:
+                publisher.publish(Vector3Stamped())
+                assert publisher.wait_for_all_acked(Duration(seconds=DEADLINE_S))
             flood, final = Vector3Stamped(), Vector3Stamped()
             flood.vector.x, flood.vector.y = 0.01, -0.02
             for round_ in range(3):
