@@ -43,7 +43,7 @@ from attitude_sim.nodes.plant_inputs import (CommandInput, CommandRejected, dipo
                                              wheel_command_reader)
 from attitude_sim.nodes.plant_outputs import (DiagnosticsOutput, OUTPUT_PARAMETERS,
                                               SampleOutputs, spacecraft_status,
-                                              SpacecraftOutputs, STATE_QOS, table_publisher)
+                                              SpacecraftOutputs, STATE_QOS, table_sender)
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
 from attitude_sim.nodes.sensor_outputs import sensor_diagnostics, SensorOutputs
@@ -105,7 +105,7 @@ class AttitudeNode(Node):
             config = dataclasses.replace(config, publish_rate=self._sensors.sample_rate)
             self._sensor_outputs = SensorOutputs(
                 self, [(name, values[f'{name}.frame_id']) for name in enabled(values)],
-                table_publisher)
+                table_sender)
 
         self._simulator = AttitudeSimulator(config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)

@@ -82,7 +82,10 @@ def events_executor(context):
     The ``EventsExecutor`` (``rclpy.experimental``, in Jazzy's rclpy 7.1) dispatches a message
     for about a fifth of the CPU of the Python ``SingleThreadedExecutor``. Its ``spin()`` (and
     ``spin_once()`` without a timeout) busy-waits in rclpy 7.1.5; :func:`spin_until_shutdown`
-    calls ``spin_once`` with a timeout, which sleeps when idle.
+    calls ``spin_once`` with a timeout, which sleeps when idle. attitude_node does not use it:
+    in rclpy 7.1.6 a subscription callback that takes the ``MessageInfo`` ends its
+    ``spin_once`` with ``SystemError: null argument to internal routine``, and the plant orders
+    free-running commands by their source timestamps.
     """
     try:
         from rclpy.experimental import EventsExecutor

@@ -8,18 +8,21 @@ Which topics exist is the ``outputs`` parameter (names from the table in
 visual ones (Odometry, Pose, markers, TF) are filled by :mod:`attitude_sim.nodes.visualization`.
 Every message of one sample carries the same stamp, the sample's simulation time: all headers
 share one ``Time`` object, refilled per sample. One message object per topic is refilled for
-every sample: ``publish()`` serialises it at once, and building fresh messages would cost more
-than the rest of a sample.
+every sample, and published as the CDR bytes :mod:`attitude_sim.nodes.cdr` packs from it
+(only the fields that change per sample are read): rclpy's conversion of a message object costs
+more than the rest of a sample.
 """
 
 import math
 
 from attitude_sim.core.scene import body_pose, Decimator
+from attitude_sim.nodes.cdr import output_sender
 from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vector3,
                                          stamp_from_nanoseconds)
 from attitude_sim.nodes.parameters import ParameterSpec, Range
 from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, row_of, TF_AVAILABLE, topic_of
-from attitude_sim.nodes.visualization import mount_transforms, PoseMessages, SceneMarkers
+from attitude_sim.nodes.visualization import (mount_transforms, POSE_CHANGING, PoseMessages,
+                                              SceneMarkers)
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
@@ -75,6 +78,17 @@ def table_publisher(node, row, qos=STATE_QOS):
     return create_output_publisher(node, message_class(row.type_name), row.topic, qos)
 
 
+def table_sender(node, row, message, changing, qos=STATE_QOS):
+    """
+    Return ``send(message)`` for a row's per-sample message (see :func:`output_sender`).
+
+    ``message`` is complete but for ``header.stamp`` and the fields ``changing`` names: every
+    other field is fixed from now on.
+    """
+    return output_sender(table_publisher(node, row, qos), message,
+                         ('header.stamp',) + tuple(changing), node.get_logger().info)
+
+
 class SampleOutputs:
     """
     The topics of every sample that ``outputs`` selects, and ``/clock`` when published.
@@ -104,35 +118,27 @@ class SampleOutputs:
         inertial, body = values['inertial_frame_id'], values['body_frame_id']
         frames = {'inertial': inertial, 'body': body}
         self._stamp = Time()  # every header's stamp: one object, refilled per sample
-        self._writers = []  # (message, publisher, fill(message, sample) or None)
+        self._writers = []  # (message, send(message), fill(message, sample) or None)
 
-        def add(output, fill):
+        for output, (fill, changing) in _STATE_WRITERS.items():
+            if output not in selected:
+                continue
             row = topic_of(output)
             message = message_class(row.type_name)()
             message.header.stamp = self._stamp
             message.header.frame_id = frames[row.frame]
-            self._writers.append((message, table_publisher(node, row), fill))
-            return message
-
-        if 'quaternion' in selected:
-            add('quaternion', _fill_quaternion)
-        if 'euler' in selected:
-            add('euler', _fill_euler)
-        if 'body_rates' in selected:
-            add('body_rates', _fill_rates)
-        if 'imu' in selected:
-            imu = add('imu', _fill_imu)
-            imu.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration data
-        if 'angular_momentum' in selected:
-            add('angular_momentum', _fill_momentum)
+            if output == 'imu':
+                message.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration
+            self._writers.append((message, table_sender(node, row, message, changing), fill))
 
         self._poses = None
         if selected & {'odometry', 'pose', 'tf'}:
             self._poses = PoseMessages(self._stamp, inertial, body)
             for output in ('odometry', 'pose'):
                 if output in selected:
-                    self._writers.append((getattr(self._poses, output),
-                                          table_publisher(node, topic_of(output)), None))
+                    message = getattr(self._poses, output)
+                    self._writers.append((message, table_sender(
+                        node, topic_of(output), message, POSE_CHANGING[output]), None))
         self._static = None
         if 'tf' not in selected:
             node.get_logger().info("TF off: 'tf' is not in outputs")
@@ -141,8 +147,8 @@ class SampleOutputs:
                 'TF off: tf2_msgs cannot be imported here (the PyPI ROS 2 wheels lack it); '
                 'attitude/odometry and attitude/pose carry the same pose')
         else:
-            tf = TFMessage(transforms=[self._poses.transform])
-            self._writers.append((tf, table_publisher(node, row_of('/tf'), TF_QOS), None))
+            tf = TFMessage(transforms=[self._poses.transform])  # a sequence of messages: as is
+            self._writers.append((tf, table_publisher(node, row_of('/tf'), TF_QOS).publish, None))
             if mounts:
                 self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
                 self._pub_static = table_publisher(node, row_of('/tf_static'), TF_STATIC_QOS)
@@ -157,23 +163,24 @@ class SampleOutputs:
 
         clock = row_of('/clock')
         self._clock = message_class(clock.type_name)()
-        self._pub_clock = (table_publisher(node, clock, CLOCK_QOS)
-                           if values['publish_clock'] else None)
+        self._send_clock = output_sender(
+            table_publisher(node, clock, CLOCK_QOS), self._clock, ('clock',),
+            node.get_logger().info) if values['publish_clock'] else None
 
     def publish(self, sample):
         """Publish one sample on every selected topic (``/clock`` first: its time)."""
-        if self._pub_clock is not None:
+        if self._send_clock is not None:
             stamp_from_nanoseconds(sample.time_ns, self._clock.clock)
-            self._pub_clock.publish(self._clock)
+            self._send_clock(self._clock)
         stamp_from_nanoseconds(sample.time_ns, self._stamp)
         pose = None
         if self._poses is not None:
             pose = body_pose(sample)
             self._poses.fill(pose)
-        for message, publisher, fill in self._writers:
+        for message, send, fill in self._writers:
             if fill is not None:
                 fill(message, sample)
-            publisher.publish(message)
+            send(message)
         if self._static is not None:
             self._pub_static.publish(self._static)  # once, with the first sample
             self._static = None
@@ -202,6 +209,16 @@ def _fill_momentum(message, sample):
 def _fill_imu(message, sample):
     set_quaternion(message.orientation, sample.quaternion)
     set_vector3(message.angular_velocity, sample.body_rates)
+
+
+# The state outputs in table order: (fill(message, sample), the fields it changes).
+_STATE_WRITERS = {
+    'quaternion': (_fill_quaternion, ('quaternion',)),
+    'euler': (_fill_euler, ('vector',)),
+    'body_rates': (_fill_rates, ('vector',)),
+    'imu': (_fill_imu, ('orientation', 'angular_velocity')),
+    'angular_momentum': (_fill_momentum, ('vector',)),
+}
 
 
 class DiagnosticsOutput:
@@ -246,39 +263,38 @@ class SpacecraftOutputs:
 
     def __init__(self, node, sample, wheel_names, frames):
         inertial_frame, body_frame, lvlh_frame = frames
-        self._topics = []  # (publisher, message, fill(message, sample))
+        self._stamp = Time()  # every header's stamp: one object, refilled per sample
+        self._topics = []  # (send(message), message, fill(message, sample))
         if sample.wheel_speeds:
-            wheels = JointState()
-            wheels.header.frame_id = body_frame
-            wheels.name = list(wheel_names)
-            self._add(node, 'wheels/state', wheels, _fill_wheels)
+            wheels = JointState(name=list(wheel_names), velocity=sample.wheel_speeds,
+                                effort=sample.wheel_torques)
+            self._add(node, 'wheels/state', wheels, body_frame, _fill_wheels,
+                      ('velocity', 'effort'))
         if sample.position is not None:
-            position = PointStamped()
-            position.header.frame_id = inertial_frame
-            self._add(node, 'orbit/position', position, _fill_position)
-            velocity = Vector3Stamped()
-            velocity.header.frame_id = inertial_frame
-            self._add(node, 'orbit/velocity', velocity, _fill_velocity)
-            lvlh = QuaternionStamped()
-            lvlh.header.frame_id = lvlh_frame
-            self._add(node, 'attitude/lvlh_quaternion', lvlh, _fill_lvlh)
+            self._add(node, 'orbit/position', PointStamped(), inertial_frame, _fill_position,
+                      ('point',))
+            self._add(node, 'orbit/velocity', Vector3Stamped(), inertial_frame, _fill_velocity,
+                      ('vector',))
+            self._add(node, 'attitude/lvlh_quaternion', QuaternionStamped(), lvlh_frame,
+                      _fill_lvlh, ('quaternion',))
         if sample.magnetic_field is not None:
-            field = MagneticField()
-            field.header.frame_id = body_frame
-            self._add(node, 'environment/magnetic_field', field, _fill_field)
+            self._add(node, 'environment/magnetic_field', MagneticField(), body_frame,
+                      _fill_field, ('magnetic_field',))
 
-    def _add(self, node, topic, message, fill):
-        self._topics.append((create_output_publisher(node, type(message), topic), message, fill))
+    def _add(self, node, topic, message, frame_id, fill, changing):
+        message.header.stamp = self._stamp
+        message.header.frame_id = frame_id
+        self._topics.append((table_sender(node, row_of(topic), message, changing), message,
+                             fill))
 
     def publish(self, sample):
         """Publish one sample on each of these topics (after the state topics)."""
         if not self._topics:
             return
-        stamp = stamp_from_nanoseconds(sample.time_ns)
-        for publisher, message, fill in self._topics:
-            message.header.stamp = stamp
+        stamp_from_nanoseconds(sample.time_ns, self._stamp)
+        for send, message, fill in self._topics:
             fill(message, sample)
-            publisher.publish(message)
+            send(message)
 
 
 def _fill_wheels(message, sample):

@@ -63,12 +63,15 @@ def _imu_without(*fields):
     return mark
 
 
-# Sensor name -> (fill the message from a measurement, prepare a fresh message once).
+# Sensor name -> (fill the message from a measurement, the fields it changes, prepare a fresh
+# message once).
 _WRITERS = {
-    'gyro': (_fill_gyro, _imu_without('orientation', 'linear_acceleration')),
-    'star_tracker': (_fill_star_tracker, _imu_without('angular_velocity', 'linear_acceleration')),
-    'magnetometer': (_fill_magnetometer, None),
-    'sun': (_fill_sun, None),
+    'gyro': (_fill_gyro, ('angular_velocity', 'angular_velocity_covariance'),
+             _imu_without('orientation', 'linear_acceleration')),
+    'star_tracker': (_fill_star_tracker, ('orientation', 'orientation_covariance'),
+                     _imu_without('angular_velocity', 'linear_acceleration')),
+    'magnetometer': (_fill_magnetometer, ('magnetic_field', 'magnetic_field_covariance'), None),
+    'sun': (_fill_sun, ('vector',), None),
 }
 
 
@@ -82,31 +85,32 @@ class SensorOutputs:
         The plant.
     sensors : sequence of (name, frame_id)
         The sensors on (names of ``sensors``).
-    publisher : callable
-        ``publisher(node, row)`` creates the publisher of a topic-table row (the plant's).
+    sender : callable
+        ``sender(node, row, message, changing)`` returns ``send(message)`` for a topic-table
+        row (the plant's :func:`~attitude_sim.nodes.plant_outputs.table_sender`).
 
     """
 
-    def __init__(self, node, sensors, publisher):
+    def __init__(self, node, sensors, sender):
         self._writers = {}
         for name, frame_id in sensors:
             row = row_of(sensor_topic(name))
             message = message_class(row.type_name)()
             message.header.frame_id = frame_id
-            fill, prepare = _WRITERS[name]
+            fill, changing, prepare = _WRITERS[name]
             if prepare is not None:
                 prepare(message)
-            self._writers[name] = (message, publisher(node, row), fill)
+            self._writers[name] = (message, sender(node, row, message, changing), fill)
 
     def publish(self, measurements):
         """Publish the outputs of one sample: ``(sensor, measurement or None)`` pairs."""
         for sensor, measurement in measurements:
             if measurement is None:
                 continue
-            message, publisher, fill = self._writers[sensor.name]
+            message, send, fill = self._writers[sensor.name]
             stamp_from_nanoseconds(measurement.time_ns, message.header.stamp)
             fill(message, measurement)
-            publisher.publish(message)
+            send(message)
 
 
 def sensor_diagnostics(status):

@@ -84,6 +84,10 @@ def mount_transforms(body_frame, mounts, stamp):
     return transforms
 
 
+#: The fields of the pose messages that :meth:`PoseMessages.fill` changes (besides the stamp).
+POSE_CHANGING = {'odometry': ('pose.pose', 'twist.twist'), 'pose': ('pose',)}
+
+
 class PoseMessages:
     """
     The pose topics' messages, sharing one header, one ``Pose`` and one stamp.

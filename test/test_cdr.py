@@ -1,0 +1,206 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+The CDR bytes the plant packs itself, checked against the middleware's own (de)serialiser.
+
+The truth is rclpy's ``deserialize_message``: the packed bytes must read back as the message
+object they were packed from, for every type and shape the plant publishes (frame ids of every
+length mod 8 move the alignment of what follows; 0 to 4 wheels).
+"""
+
+import copy
+import random
+
+from attitude_sim.nodes import cdr
+from attitude_sim.nodes.attitude_node import AttitudeNode
+from attitude_sim.nodes.cdr import CdrLayout, check_layout, output_sender, UnsupportedLayout
+from geometry_msgs.msg import PointStamped, PoseStamped, QuaternionStamped, Vector3Stamped
+from nav_msgs.msg import Odometry
+import pytest
+from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message, serialize_message
+from ros_harness import DEADLINE_S, ros_context, spin_until
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState, MagneticField
+from test_adcs_example import CONFIG
+from visualization_msgs.msg import MarkerArray
+import yaml
+
+# Every per-sample message type of the plant with the fields its writers change.
+CASES = [
+    (QuaternionStamped, ('header.stamp', 'quaternion')),
+    (Vector3Stamped, ('header.stamp', 'vector')),
+    (PointStamped, ('header.stamp', 'point')),
+    (Imu, ('header.stamp', 'orientation', 'angular_velocity')),
+    (Imu, ('header.stamp', 'angular_velocity', 'angular_velocity_covariance')),
+    (Imu, ('header.stamp', 'orientation', 'orientation_covariance')),
+    (MagneticField, ('header.stamp', 'magnetic_field', 'magnetic_field_covariance')),
+    (Odometry, ('header.stamp', 'pose.pose', 'twist.twist')),
+    (PoseStamped, ('header.stamp', 'pose')),
+    (JointState, ('header.stamp', 'velocity', 'effort')),
+    (Clock, ('clock',)),
+]
+
+
+def template(message_type, frame_id, wheels=3):
+    message = message_type()
+    if hasattr(message, 'header'):
+        message.header.frame_id = frame_id
+    if message_type is Odometry:
+        message.child_frame_id = frame_id[::-1] + 'x'
+    if message_type is Imu:
+        message.linear_acceleration_covariance[0] = -1.0
+    if message_type is JointState:
+        message.name = [f'wheel_{k}' * (k + 1) for k in range(wheels)]
+        message.velocity = [0.0] * wheels
+        message.effort = [0.0] * wheels
+    return message
+
+
+def refill(message, changing, rng):
+    """Give every numeric field under the ``changing`` paths a new random value."""
+    for path in changing:
+        parent_path, _, name = path.rpartition('.')
+        parent = message
+        for part in filter(None, parent_path.split('.')):
+            parent = getattr(parent, part)
+        _randomise(parent, name, rng)
+
+
+def _randomise(parent, name, rng):
+    value = getattr(parent, name)
+    if hasattr(value, 'get_fields_and_field_types'):
+        for field in value.get_fields_and_field_types():
+            _randomise(value, field, rng)
+    elif isinstance(value, int):
+        setattr(parent, name, rng.randrange(2**31 - 1))
+    elif isinstance(value, float):
+        setattr(parent, name, rng.uniform(-1e6, 1e6))
+    else:  # an array or a sequence of doubles: same length
+        setattr(parent, name, [rng.gauss(0.0, 1e3) for _ in range(len(value))])
+
+
+@pytest.mark.parametrize('message_type, changing', CASES)
+def test_the_packed_bytes_read_back_as_the_message_for_every_alignment(message_type, changing):
+    rng = random.Random(7)
+    for length in range(9):
+        message = template(message_type, 'f' * length)
+        layout = CdrLayout(message, changing)
+        for _ in range(5):
+            refill(message, changing, rng)
+            packed = layout.serialize(message)
+            assert deserialize_message(packed, message_type) == message, length
+            # The middleware's own bytes of the same message differ at most in padding.
+            assert deserialize_message(serialize_message(message), message_type) == message
+
+
+def test_joint_state_layouts_for_zero_to_four_wheels():
+    rng = random.Random(3)
+    for wheels in range(5):
+        message = template(JointState, 'body', wheels)
+        layout = CdrLayout(message, ('header.stamp', 'velocity', 'effort'))
+        refill(message, ('header.stamp', 'velocity', 'effort'), rng)
+        assert deserialize_message(layout.serialize(message), JointState) == message
+
+
+def test_fields_outside_the_changing_paths_keep_their_template_values():
+    message = template(Vector3Stamped, 'body')
+    layout = CdrLayout(message, ('header.stamp', 'vector'))
+    message.header.frame_id = 'other'  # not changing: the bytes keep 'body'
+    message.vector.x = 2.5
+    read = deserialize_message(layout.serialize(message), Vector3Stamped)
+    assert (read.header.frame_id, read.vector.x) == ('body', 2.5)
+
+
+def test_what_cannot_be_packed_is_refused_with_the_reason():
+    with pytest.raises(UnsupportedLayout, match='string cannot change'):
+        CdrLayout(template(Vector3Stamped, 'body'), ('header',))
+    with pytest.raises(UnsupportedLayout, match='no field'):
+        CdrLayout(template(Vector3Stamped, 'body'), ('header.stamp', 'vectr'))
+    with pytest.raises(UnsupportedLayout, match='not covered'):
+        CdrLayout(MarkerArray(), ('markers',))
+    message = template(JointState, 'body', 2)
+    layout = CdrLayout(message, ('header.stamp', 'velocity', 'effort'))
+    message.velocity = [1.0, 2.0, 3.0]
+    with pytest.raises(ValueError, match='changed length'):
+        layout.serialize(message)
+
+
+class RecordingPublisher:
+    topic_name = 'recorded'
+
+    def __init__(self):
+        self.published = []
+
+    def publish(self, message):
+        self.published.append(message)
+
+
+def test_the_sender_publishes_bytes_and_falls_back_to_the_message_object_with_a_reason():
+    publisher, said = RecordingPublisher(), []
+    message = template(Vector3Stamped, 'body')
+    send = output_sender(publisher, message, ('header.stamp', 'vector'), said.append)
+    message.vector.y = -4.0
+    send(message)
+    assert isinstance(publisher.published[-1], bytes) and not said
+    assert deserialize_message(publisher.published[-1], Vector3Stamped) == message
+    # The construction's probe values went into a copy, not into the message.
+    assert message.vector.x == 0.0 and message.header.stamp.sec == 0
+
+    markers = MarkerArray()
+    send = output_sender(publisher, markers, ('markers',), said.append)
+    send(markers)
+    assert publisher.published[-1] is markers
+    assert said == ['publishing recorded as a message object: markers: '
+                    'sequence<visualization_msgs/Marker> is not covered']
+
+
+def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place(monkeypatch):
+    message = template(Vector3Stamped, 'body')
+    layout = CdrLayout(message, ('header.stamp', 'vector'))
+    assert check_layout(layout, copy.deepcopy(message)) is None
+    pack_into, offset, *rest = layout._runs[-1]
+    layout._runs = layout._runs[:-1] + ((pack_into, offset - 8, *rest),)
+    assert 'do not read back' in check_layout(layout, copy.deepcopy(message))
+    # And output_sender then publishes the message object.
+    monkeypatch.setattr(cdr, 'check_layout', lambda layout, message: 'broken here')
+    publisher, said = RecordingPublisher(), []
+    output_sender(publisher, message, ('header.stamp', 'vector'), said.append)(message)
+    assert publisher.published == [message] and said[0].endswith('broken here')
+
+
+def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(monkeypatch):
+    """The node's own writers (fills and changing lists), every part and sensor configured."""
+    packed = []  # (message type, bytes, the message as filled)
+    serialize = CdrLayout.serialize
+
+    def recording(layout, message):
+        data = serialize(layout, message)
+        packed.append((type(message), data, copy.deepcopy(message)))
+        return data
+
+    monkeypatch.setattr(CdrLayout, 'serialize', recording)
+    with open(CONFIG) as stream:
+        settings = yaml.safe_load(stream)['/**']['ros__parameters']
+    settings.update(real_time_factor=5.0, publish_clock=True)
+    sensor_frames = {'gyro': 'gyro_a', 'star_tracker': 'tracker_a', 'magnetometer': 'mag_a',
+                     'sun': 'sun_a'}
+    assert set(settings['sensors']) == set(sensor_frames)
+    settings.update({f'{name}.frame_id': frame for name, frame in sensor_frames.items()})
+    with ros_context() as (context, executor):
+        node = AttitudeNode(context=context, parameter_overrides=[
+            Parameter(name, value=value) for name, value in settings.items()])
+        executor.add_node(node)
+        spin_until(executor, lambda: len(packed) >= 400, DEADLINE_S, '400 packed messages')
+    for message_type, data, message in packed:
+        assert deserialize_message(data, message_type) == message, message_type.__name__
+    # Which topic a message was: its type and frame (the sensors' frames are their own).
+    seen = {(t.__name__, getattr(m, 'header', m).frame_id if t is not Clock else '')
+            for t, _, m in packed}
+    assert seen == {
+        ('QuaternionStamped', 'world'), ('Vector3Stamped', 'world'),  # quaternion, euler, H
+        ('Vector3Stamped', 'body'), ('Imu', 'body'), ('Odometry', 'world'),  # rates, imu
+        ('PoseStamped', 'world'), ('JointState', 'body'), ('PointStamped', 'world'),
+        ('QuaternionStamped', 'lvlh'), ('MagneticField', 'body'), ('Imu', 'gyro_a'),
+        ('Imu', 'tracker_a'), ('MagneticField', 'mag_a'), ('Vector3Stamped', 'sun_a'),
+        ('Clock', '')}
