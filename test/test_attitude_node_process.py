@@ -425,6 +425,10 @@ def test_a_state_that_cannot_be_integrated_halts_loudly_and_reset_recovers(torqu
             command = Vector3Stamped()
             command.header.frame_id = frame
             command.vector.x, command.vector.y, command.vector.z = torque
+            # Sent until it acts: the writer can see the plant's reader before that reader has
+            # matched it, and a volatile reader skips what was sent before it matched (seen
+            # when this ran after test_lockstep).
+            resend = probe.create_timer(0.2, lambda: publisher.publish(command))
             publisher.publish(command)
 
             def plant_statuses():
@@ -432,6 +436,7 @@ def test_a_state_that_cannot_be_integrated_halts_loudly_and_reset_recovers(torqu
 
             spin_until(executor, lambda: any(s.level == DiagnosticStatus.ERROR
                                              for s in plant_statuses()), DEADLINE_S, 'an ERROR')
+            probe.destroy_timer(resend)
             halted = [s for s in plant_statuses() if s.level == DiagnosticStatus.ERROR][0]
             assert halted.message.startswith('halted at t = ') and 'reset' in halted.message
             assert status_values(halted)['halted'] == 'true'

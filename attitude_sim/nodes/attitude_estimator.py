@@ -67,6 +67,7 @@ import sys
 
 from attitude_sim.core.sensors import AttitudeEstimator, Gyro
 from attitude_sim.nodes.estimator_inputs import checked_attitude, checked_rate, OrderedEstimator
+from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values,
                                          set_quaternion, set_vector3, vector3_values)
 from attitude_sim.nodes.node_main import events_executor, run_node
@@ -148,6 +149,8 @@ class AttitudeEstimatorNode(Node):
                                           on_change=self._apply_parameters).values
         values = self._values
         self._logger = self.get_logger()
+        self._warning = Throttle(WARN_THROTTLE_S)
+        self._state_log = Throttle(LOG_PERIOD_S)
         self._frames = {'gyro': values['gyro.frame_id'],
                         'tracker': values['star_tracker.frame_id']}
         self._inputs = OrderedEstimator(lambda: make_filter(self._values),
@@ -193,8 +196,8 @@ class AttitudeEstimatorNode(Node):
     def _on_event(self, kind, text):
         if kind == 'reset':
             self._logger.info(text)  # once per restart: never throttled away
-        else:
-            self._logger.warning(text, throttle_duration_sec=WARN_THROTTLE_S)
+        elif self._warning.due():
+            self._logger.warning(text)
 
     # -- measurements in, estimates out -------------------------------------------------------
     def _wrong_frame(self, sensor, message):
@@ -224,11 +227,12 @@ class AttitudeEstimatorNode(Node):
         set_vector3(self._rates.vector, estimate.body_rates)
         self._pub_quaternion.publish(self._quaternion)
         self._pub_rates.publish(self._rates)
+        if not self._state_log.due():
+            return
         sigma = self._inputs.estimator.attitude_std
         self._logger.info(
             f'attitude 1-sigma {_triple(sigma, math.degrees(1.0), 3)} deg, bias '
-            f'{_triple(estimate.bias, digits=3)} rad/s at t = {estimate.time_ns * 1e-9:.2f} s',
-            throttle_duration_sec=LOG_PERIOD_S)
+            f'{_triple(estimate.bias, digits=3)} rad/s at t = {estimate.time_ns * 1e-9:.2f} s')
 
     def _on_tracker(self, message):
         if self._wrong_frame('tracker', message):

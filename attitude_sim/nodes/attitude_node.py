@@ -35,6 +35,7 @@ from attitude_sim.core.lockstep import LockstepGate
 from attitude_sim.core.pacing import Pacer
 from attitude_sim.core.run_control import RunControl
 from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
+from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import nanoseconds_from_stamp
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters
@@ -70,6 +71,8 @@ BURST_BUDGET_S = 0.002
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
 WARN_THROTTLE_S = 2.0
+# Warnings about the state (accuracy, gimbal lock) repeat at most this often (wall s).
+STATE_WARNING_THROTTLE_S = 10.0
 # The pace and inputs status is published this often (wall s).
 PACE_REPORT_PERIOD_S = 1.0
 # A halted plant repeats its ERROR log and diagnostics this often (wall s).
@@ -89,6 +92,13 @@ class AttitudeNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('attitude_dynamics', **kwargs)
+        # Throttled lines, one per call site (log_throttle: rclpy's throttle costs 0.2 ms a call).
+        self._log_limit = Throttle(WARN_THROTTLE_S)
+        self._log_halt = Throttle(HALT_REPORT_PERIOD_S)
+        self._warn_timeout = Throttle(WARN_THROTTLE_S)
+        self._warn_waiting = Throttle(WARN_THROTTLE_S)
+        self._warn_accuracy = Throttle(STATE_WARNING_THROTTLE_S)
+        self._warn_gimbal_lock = Throttle(STATE_WARNING_THROTTLE_S)
         self._settings = DeclaredParameters(
             self, PLANT_PARAMETERS + OUTPUT_PARAMETERS + SENSOR_PARAMETERS, check_parameters,
             self._apply_parameters)
@@ -159,22 +169,23 @@ class AttitudeNode(Node):
     def _command_inputs(self, values):
         """Return the configured command inputs (see :mod:`attitude_sim.nodes.plant_inputs`)."""
         simulator, logger = self._simulator, self.get_logger()
+
         inputs = [CommandInput(
             'torque', 'torque', Vector3Stamped,
             torque_reader(self._body_frame, self._inertial_frame),
             lambda command: simulator.set_torque_command(command[0], inertial=command[1]),
-            logger)]
+            logger, Throttle(WARN_THROTTLE_S))]
         if self._wheel_names:
             inputs.append(CommandInput(
                 'wheels/command', 'wheel', JointState, wheel_command_reader(self._wheel_names),
                 lambda command: simulator.set_wheel_torque_command(
                     merged_wheel_command(simulator.wheel_torque_command, command)),
-                logger.get_child('wheels')))
+                logger.get_child('wheels'), Throttle(WARN_THROTTLE_S)))
         if values['magnetorquer_max_dipole']:
             inputs.append(CommandInput(
                 'magnetorquers/command', 'magnetorquer', Vector3Stamped,
                 dipole_reader(self._body_frame), simulator.set_dipole_command,
-                logger.get_child('magnetorquers')))
+                logger.get_child('magnetorquers'), Throttle(WARN_THROTTLE_S)))
         return tuple(inputs)
 
     # -- parameters ---------------------------------------------------------------------------
@@ -273,14 +284,14 @@ class AttitudeNode(Node):
             if blocked == 'waiting':
                 self._timeout_timer.reset()
             if run.limit_reached:
-                self.get_logger().info(
-                    f'paused at t = {simulator.time_ns * 1e-9:.9f} s: sim_time_limit reached',
-                    throttle_duration_sec=WARN_THROTTLE_S)
+                if self._log_limit.due():
+                    self.get_logger().info(f'paused at t = {simulator.time_ns * 1e-9:.9f} s: '
+                                           'sim_time_limit reached')
 
     def _report_halt(self):
         """Say loudly that the state can no longer be integrated; repeat it once a second."""
-        self.get_logger().error(f'{self._simulator.halt_reason}',
-                                throttle_duration_sec=HALT_REPORT_PERIOD_S)
+        if self._log_halt.due():
+            self.get_logger().error(self._simulator.halt_reason)
         self._publish_diagnostics(self._simulator.sample())
         self._timer.timer_period_ns = int(HALT_REPORT_PERIOD_S * NANOSECONDS_PER_SECOND)
 
@@ -295,18 +306,19 @@ class AttitudeNode(Node):
         stamp_s = gate.stamp_ns * 1e-9
         if gate.timeout_ns:
             self._timeout_timer.cancel()
-            self.get_logger().warning(
-                f'lockstep: no command for the sample at t = {stamp_s:.9f} s within '
-                'lockstep_timeout; going on with the commands held',
-                throttle_duration_sec=WARN_THROTTLE_S)
+            if self._warn_timeout.due():
+                self.get_logger().warning(
+                    f'lockstep: no command for the sample at t = {stamp_s:.9f} s within '
+                    'lockstep_timeout; going on with the commands held')
             self._wake()
             return
         # Waiting for ever: repeat the sample (same stamp, same state) so that a controller
         # that (re)starts meanwhile, and so missed it on the volatile topics, can answer it.
         self._publish_outputs(self._last_sample)
-        self.get_logger().warning(
-            f'lockstep: still waiting for the commands of the sample at t = {stamp_s:.9f} s; '
-            'sample repeated', throttle_duration_sec=WARN_THROTTLE_S)
+        if self._warn_waiting.due():
+            self.get_logger().warning(
+                f'lockstep: still waiting for the commands of the sample at t = {stamp_s:.9f} s; '
+                'sample repeated')
 
     # -- inputs -------------------------------------------------------------------------------
     def _on_command(self, command_input, message, info):
@@ -315,7 +327,8 @@ class AttitudeNode(Node):
             command = command_input.read(message)
         except CommandRejected as refusal:
             command_input.rejected += 1
-            command_input.logger.warning(str(refusal), throttle_duration_sec=WARN_THROTTLE_S)
+            if command_input.refusals.due():
+                command_input.logger.warning(str(refusal))
             return
         gate = self._run.gate
         if gate is not None and command_input.topic in gate.inputs:
@@ -396,13 +409,13 @@ class AttitudeNode(Node):
             for answer in self._step_answers:
                 answer.set_result(f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
             self._step_answers.clear()
-        if sample.accuracy_exceeded:
-            self.get_logger().warning(self._simulator.accuracy_warning,
-                                      throttle_duration_sec=10.0)
-        if sample.gimbal_lock and not self._gimbal_lock_reported:
+        if sample.accuracy_exceeded and self._warn_accuracy.due():
+            self.get_logger().warning(self._simulator.accuracy_warning)
+        if sample.gimbal_lock and not self._gimbal_lock_reported and \
+                self._warn_gimbal_lock.due():
             self.get_logger().warning(
                 f'gimbal lock at t = {sample.time_ns * 1e-9:.3f} s: pitch is +-90 deg, roll '
-                'reported as 0 and yaw carries the rotation', throttle_duration_sec=10.0)
+                'reported as 0 and yaw carries the rotation')
         self._gimbal_lock_reported = sample.gimbal_lock
         if sample.time_ns >= self._next_diagnostics_ns:
             self._publish_diagnostics(sample)

@@ -26,6 +26,7 @@ import math
 import sys
 
 from attitude_sim.core.control import BDotController
+from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import nanoseconds_from_stamp, set_vector3, vector3_values
 from attitude_sim.nodes.node_main import run_node
 from attitude_sim.nodes.parameters import DeclaredParameters, ParameterError, ParameterSpec, Range
@@ -68,6 +69,7 @@ class BDotControllerNode(Node):
                                                 OUTPUT_QOS)
         self.create_subscription(MagneticField, 'environment/magnetic_field', self._on_field,
                                  INPUT_QOS)
+        self._state_log = Throttle(LOG_PERIOD_S)
         self.get_logger().info(f'B-dot gain {values["bdot_gain"]:g} A m^2 s/T, max dipole '
                                f'{values["magnetorquer_max_dipole"]} A m^2')
 
@@ -82,9 +84,11 @@ class BDotControllerNode(Node):
         self._command.header.stamp = message.header.stamp
         set_vector3(self._command.vector, dipole)
         self._publisher.publish(self._command)
+        if not self._state_log.due():
+            return
         self.get_logger().info(
             f'|B| {math.hypot(*field) * 1e9:.0f} nT, dipole {math.hypot(*dipole):.3g} A m^2 at '
-            f't = {stamp_ns * 1e-9:.2f} s', throttle_duration_sec=LOG_PERIOD_S)
+            f't = {stamp_ns * 1e-9:.2f} s')
 
 
 def main(args=None):

@@ -75,6 +75,7 @@ from attitude_sim.core.rotations import (body_rates_to_euler_rates, EULER_SEQUEN
                                          euler_to_quaternion, OutOfRangeError,
                                          quaternion_canonical, quaternion_to_euler,
                                          quaternion_to_rotation_vector)
+from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import all_finite, set_quaternion, set_vector3
 from attitude_sim.nodes.node_main import events_executor, run_node
 from attitude_sim.nodes.parameters import DeclaredParameters, ParameterSpec
@@ -162,6 +163,17 @@ class ConversionNode(Node):
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
         self._logger = self.get_logger()
+        # One throttled line per call site, as rclpy keeps (see log_throttle for why not its own).
+        self._failed = Throttle(WARN_THROTTLE_S)
+        self._bad_quaternion = Throttle(WARN_THROTTLE_S)
+        self._unnormalised = Throttle(WARN_THROTTLE_S)
+        self._gimbal_lock = Throttle(SINGULAR_THROTTLE_S)
+        self._bad_euler = Throttle(WARN_THROTTLE_S)
+        self._no_orientation = Throttle(WARN_THROTTLE_S)
+        self._no_rates = Throttle(WARN_THROTTLE_S)
+        self._bad_rates = Throttle(WARN_THROTTLE_S)
+        self._rates_overflow = Throttle(WARN_THROTTLE_S)
+        self._rate_singularity = Throttle(SINGULAR_THROTTLE_S)
         self._sequence = DEFAULT_SEQUENCE
         self._to_user = self._from_user = 1.0
         parameters = DeclaredParameters(self, CONVERSION_PARAMETERS,
@@ -205,8 +217,8 @@ class ConversionNode(Node):
         except (ValueError, ArithmeticError) as error:
             # Inputs are checked before conversion; this is the last line of "never dies on
             # input" for a case nobody foresaw.
-            self._logger.error(f'{topic}: conversion failed ({error}); message dropped',
-                               throttle_duration_sec=WARN_THROTTLE_S)
+            if self._failed.due():
+                self._logger.error(f'{topic}: conversion failed ({error}); message dropped')
             results = ()
         header = message.header
         for output, values in results:
@@ -241,22 +253,24 @@ class ConversionNode(Node):
             q = tuple(v / largest for v in q)
             norm = math.hypot(*q)
         if not (norm > 0.0 and math.isfinite(norm)):
-            self._logger.warning(f'{topic}: quaternion {q} is zero or not finite: dropped',
-                                 throttle_duration_sec=WARN_THROTTLE_S)
+            if self._bad_quaternion.due():
+                self._logger.warning(f'{topic}: quaternion {q} is zero or not finite: dropped')
             return None
         if abs(norm - 1.0) > NORM_WARNING:
-            self._logger.warning(f'{topic}: quaternion of norm {norm:.6g}: normalised and '
-                                 'converted', throttle_duration_sec=WARN_THROTTLE_S)
+            if self._unnormalised.due():
+                self._logger.warning(f'{topic}: quaternion of norm {norm:.6g}: normalised and '
+                                     'converted')
         return (q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm)
 
     def _euler_angles(self, q, topic):
         """Euler angles of ``q`` in digit order, rad; a singular attitude is logged."""
         angles, singular = quaternion_to_euler(q, self._sequence, return_singular=True)
         if singular:
-            self._logger.warning(
-                f'{topic}: gimbal lock in sequence {self._sequence} (middle angle '
-                f'{math.degrees(angles[1]):.6g} deg): third angle published as 0, the first '
-                'carries the rotation', throttle_duration_sec=SINGULAR_THROTTLE_S)
+            if self._gimbal_lock.due():
+                self._logger.warning(
+                    f'{topic}: gimbal lock in sequence {self._sequence} (middle angle '
+                    f'{math.degrees(angles[1]):.6g} deg): third angle published as 0, the first '
+                    'carries the rotation')
         return angles
 
     def _to_topic(self, values):
@@ -277,16 +291,17 @@ class ConversionNode(Node):
         scale = self._from_user
         angles = (vector.z * scale, vector.y * scale, vector.x * scale)
         if not all_finite(angles):
-            self._logger.warning(f'euler_in: non-finite angles {angles} dropped',
-                                 throttle_duration_sec=WARN_THROTTLE_S)
+            if self._bad_euler.due():
+                self._logger.warning(f'euler_in: non-finite angles {angles} dropped')
             return ()
         q = quaternion_canonical(euler_to_quaternion(angles, self._sequence))
         return ((self._quaternion_out, q),)
 
     def _from_imu(self, message):
         if message.orientation_covariance[0] == NO_DATA:
-            self._logger.info('imu_in: orientation_covariance[0] = -1 (no orientation): '
-                              'message skipped', throttle_duration_sec=WARN_THROTTLE_S)
+            if self._no_orientation.due():
+                self._logger.info('imu_in: orientation_covariance[0] = -1 (no orientation): '
+                                  'message skipped')
             return ()
         q = self._unit_quaternion(message.orientation, 'imu_in')
         if q is None:
@@ -294,28 +309,31 @@ class ConversionNode(Node):
         angles = self._euler_angles(q, 'imu_in')
         euler = (self._euler_out, self._to_topic(angles))
         if message.angular_velocity_covariance[0] == NO_DATA:
-            self._logger.info('imu_in: angular_velocity_covariance[0] = -1 (no rates): '
-                              'euler_out only', throttle_duration_sec=WARN_THROTTLE_S)
+            if self._no_rates.due():
+                self._logger.info('imu_in: angular_velocity_covariance[0] = -1 (no rates): '
+                                  'euler_out only')
             return (euler,)
         velocity = message.angular_velocity
         omega = (velocity.x, velocity.y, velocity.z)
         if not all_finite(omega):
-            self._logger.warning(f'imu_in: non-finite angular_velocity {omega}: euler_out '
-                                 'only, no rates', throttle_duration_sec=WARN_THROTTLE_S)
+            if self._bad_rates.due():
+                self._logger.warning(f'imu_in: non-finite angular_velocity {omega}: euler_out '
+                                     'only, no rates')
             return (euler,)
         try:
             rates, singular = body_rates_to_euler_rates(angles, omega, self._sequence,
                                                         return_singular=True)
         except OutOfRangeError:
             # Finite rates whose Euler rates would not be (1e305 rad/s near the singularity).
-            self._logger.warning(f'imu_in: Euler-angle rates of {omega} exceed the float range: '
-                                 'euler_out only, no rates', throttle_duration_sec=WARN_THROTTLE_S)
+            if self._rates_overflow.due():
+                self._logger.warning(f'imu_in: Euler-angle rates of {omega} exceed the float '
+                                     'range: euler_out only, no rates')
             return (euler,)
         if singular:
-            self._logger.warning(
-                f'imu_in: Euler-rate singularity of sequence {self._sequence} (middle angle '
-                f'{math.degrees(angles[1]):.6g} deg): no euler_rates_out for this message',
-                throttle_duration_sec=SINGULAR_THROTTLE_S)
+            if self._rate_singularity.due():
+                self._logger.warning(
+                    f'imu_in: Euler-rate singularity of sequence {self._sequence} (middle angle '
+                    f'{math.degrees(angles[1]):.6g} deg): no euler_rates_out for this message')
             return (euler,)
         # Rates first: a caller waiting for both replies then mostly finds the rates there
         # when euler_out arrives, and need not check for the singularity (see

@@ -49,7 +49,9 @@ class CommandInput:
     apply : callable
         ``apply(command)``: hands it to the simulator (from the next step on).
     logger : rclpy logger
-        Where its refusals are warned (throttled per input).
+        Where its refusals are warned.
+    refusals : Throttle
+        How often (per input).
     order : SendingOrder
         Which command is in force outside lockstep.
     rejected : int
@@ -57,9 +59,9 @@ class CommandInput:
 
     """
 
-    def __init__(self, topic, prefix, message_type, read, apply, logger):
+    def __init__(self, topic, prefix, message_type, read, apply, logger, refusals):
         self.topic, self.prefix, self.message_type = topic, prefix, message_type
-        self.read, self.apply, self.logger = read, apply, logger
+        self.read, self.apply, self.logger, self.refusals = read, apply, logger, refusals
         self.order = SendingOrder()
         self.rejected = 0
 

@@ -38,6 +38,7 @@ import sys
 
 from attitude_sim.core.control import SlewController
 from attitude_sim.core.wheels import WheelArray
+from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import (nanoseconds_from_stamp, quaternion_values, set_vector3,
                                          vector3_values)
 from attitude_sim.nodes.node_main import events_executor, run_node
@@ -139,6 +140,8 @@ class SlewControllerNode(Node):
             self._wheel_index = {name: k for k, name in enumerate(values['wheel_names'])}
             self._pub_command = self.create_publisher(JointState, 'wheels/command', OUTPUT_QOS)
         self._pub_error = self.create_publisher(Vector3Stamped, 'slew/error', OUTPUT_QOS)
+        self._state_log = Throttle(LOG_PERIOD_S)
+        self._wheels_warning = Throttle(LOG_PERIOD_S)
         self.create_subscription(QuaternionStamped, 'attitude/quaternion',
                                  self._on_quaternion, INPUT_QOS)
         self.create_subscription(Vector3Stamped, 'attitude/body_rates', self._on_body_rates,
@@ -202,6 +205,8 @@ class SlewControllerNode(Node):
         self._error.header = rates_message.header
         set_vector3(self._error.vector, error)
         self._pub_error.publish(self._error)
+        if not self._state_log.due():
+            return
         stamp_ns = nanoseconds_from_stamp(quaternion_message.header.stamp)
         # How far the plant has moved on by the time we act: the command delay a user needs to
         # know when the plant runs faster than real time. Only on simulation time (/clock):
@@ -213,16 +218,16 @@ class SlewControllerNode(Node):
         self.get_logger().info(
             f'pointing error {math.degrees(math.sqrt(sum(e * e for e in error))):.4f} deg, '
             f'|w| {math.degrees(math.sqrt(sum(w * w for w in body_rates))):.4f} deg/s at '
-            f't = {stamp_ns * 1e-9:.2f} s{lag}', throttle_duration_sec=LOG_PERIOD_S)
+            f't = {stamp_ns * 1e-9:.2f} s{lag}')
 
     def _wheel_speeds(self, message):
         """Return the speeds of this controller's wheels (its order) from ``wheels/state``."""
         speeds = dict(zip(message.name, message.velocity))
         missing = [name for name in self._wheel_index if name not in speeds]
         if missing:
-            self.get_logger().warning(
-                f'wheels/state lacks the speeds of {", ".join(map(repr, missing))}; state '
-                'skipped', throttle_duration_sec=LOG_PERIOD_S)
+            if self._wheels_warning.due():
+                self.get_logger().warning(f'wheels/state lacks the speeds of '
+                                          f'{", ".join(map(repr, missing))}; state skipped')
             return None
         return [speeds[name] for name in self._wheel_index]
 
