@@ -94,8 +94,11 @@ STRETCH_S = 5.0
 STARTUP_TIMEOUT_S = 20.0
 #: The recorder's own subscriptions report their matches, the other processes' only show in
 #: the graph, which can run ahead of their DDS matches: wait this long (wall s) before the
-#: first sample is published.
+#: first sample is published, or half as long as the graph took to come up if that is longer
+#: (a loaded machine matches slowly too: after 4.7 s of start-up, 1 s was once too little for
+#: the estimator to match the gyro), at most MAX_MATCH_MARGIN_S.
 MATCH_MARGIN_S = 1.0
+MAX_MATCH_MARGIN_S = 5.0
 #: How long (wall s) the demo waits for a stretch's samples once the plant should have paused.
 STRETCH_LIMIT_S = 30.0
 #: A child that has not exited this long (wall s) after SIGINT is killed.
@@ -433,7 +436,7 @@ def run(options):
         rate = demo.plant_parameter('publish_rate')
         # For the plot: the bag holds the tracker's mounting only with TF (or the estimator).
         demo.tracker_mounting = demo.plant_parameter('star_tracker.mounting_quaternion')
-        time.sleep(MATCH_MARGIN_S)
+        time.sleep(min(max(MATCH_MARGIN_S, 0.5 * (time.monotonic() - mark)), MAX_MATCH_MARGIN_S))
         phases['start-up'], mark = time.monotonic() - mark, time.monotonic()
         deadline = mark + options.wall_limit
         failed, end_s = None, 0.0
