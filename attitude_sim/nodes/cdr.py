@@ -93,8 +93,8 @@ class CdrLayout:
         self._pieces = []  # (offset, struct format, values) of everything, in order
         self._leaves = []  # the leaves of the changing paths, in order
         self._changing = tuple(changing)
-        self._size = self._walk(message, '', 0)
-        self.template = bytearray(CDR_LE_HEADER + bytes(self._size))
+        size = self._walk(message, '', 0)
+        self.template = bytearray(CDR_LE_HEADER + bytes(size))
         for offset, fmt, values in self._pieces:
             struct.pack_into('<' + fmt, self.template, 4 + offset, *values)
         missing = [path for path in self._changing
@@ -156,7 +156,7 @@ class CdrLayout:
     def _make_runs(self):
         """Group the changing leaves: scalars next to each other pack with one struct."""
         runs, group = [], []
-        constant_offsets = sorted(offset for offset, _, _ in self._pieces)
+        offsets = [offset for offset, _, _ in self._pieces]
         for leaf in self._leaves:
             if leaf.count is not None:
                 runs.extend(self._scalar_run(group))
@@ -164,7 +164,8 @@ class CdrLayout:
                 runs.append((struct.Struct('<' + leaf.struct_format).pack_into, 4 + leaf.offset,
                              operator.attrgetter(leaf.path), True, leaf.count))
                 continue
-            if group and any(group[-1].offset < o < leaf.offset for o in constant_offsets):
+            # A field in between (a string, a constant) must keep its bytes: a new run.
+            if group and any(group[-1].offset < o < leaf.offset for o in offsets):
                 runs.extend(self._scalar_run(group))
                 group = []
             group.append(leaf)
@@ -206,23 +207,21 @@ def check_layout(layout, message):
     """
     Return None if ``layout`` serialises ``message`` as the middleware does, else why not.
 
-    Every changing field of ``message`` gets a distinct value first (pass a copy); the packed
-    bytes are then read back with the middleware's
-    deserialiser and compared with the message.
+    Every changing value of ``message`` (each element of an array too) gets a value of its own
+    first (pass a copy), so a field packed in another's place shows; the packed bytes are then
+    read back with the middleware's deserialiser and compared with the message.
     """
     if sys.byteorder != 'little':
         return 'a big-endian host'
     if serialize_message(message)[:4] != CDR_LE_HEADER:
         return 'the middleware does not encode plain little-endian CDR'
-    for index, leaf in enumerate(layout._leaves):
+    serial = 0
+    for leaf in layout._leaves:
         parent_path, _, name = leaf.path.rpartition('.')
         parent = operator.attrgetter(parent_path)(message) if parent_path else message
-        value = _probe_value(leaf.code, index)
-        if leaf.count is None:
-            setattr(parent, name, value)
-        else:
-            setattr(parent, name, [_probe_value(leaf.code, index + k) for k in
-                                   range(leaf.count)])
+        values = [_probe_value(leaf.code, serial + k) for k in range(leaf.count or 1)]
+        serial += len(values)
+        setattr(parent, name, values[0] if leaf.count is None else values)
     if deserialize_message(layout.serialize(message), type(message)) != message:
         return 'the packed bytes do not read back as the message'
     return None
@@ -233,6 +232,8 @@ def _probe_value(code, index):
         return 0.5 + index
     if code == '?':
         return bool(index % 2)
+    if code in 'bB':  # within int8 and uint8
+        return index % 100 + 1
     return index + 1
 
 
