@@ -40,6 +40,12 @@ def collect(until, **parameters):
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, SENSOR_TOPICS, **parameters)
         spin_until(executor, lambda: until(got), DEADLINE_S, 'sensor samples')
+        # The node's graph cache learns of its own publishers asynchronously: wait until it
+        # lists every topic the probe has received from it (seen missing after slow tests).
+        received = {topic if topic.startswith('/') else '/' + topic
+                    for topic in list(got.messages) if got.count(topic)}
+        spin_until(executor, lambda: received <= set(published_by(node)), DEADLINE_S,
+                   'the graph to list the topics received')
         topics = published_by(node)
         executor.remove_node(node)
         node.destroy_node()
