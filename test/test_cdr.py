@@ -9,11 +9,16 @@ length mod 8 move the alignment of what follows; 0 to 4 wheels).
 """
 
 import copy
+import math
 import random
 
+from attitude_sim.core.dynamics import Inertia
+from attitude_sim.core.scene import BodyPose
 from attitude_sim.nodes import cdr
 from attitude_sim.nodes.attitude_node import AttitudeNode
 from attitude_sim.nodes.cdr import CdrLayout, check_layout, output_sender, UnsupportedLayout
+from attitude_sim.nodes.visualization import ArrowSet, MARKERS_CHANGING, SceneMarkers
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped, PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 import pytest
@@ -23,9 +28,11 @@ from ros_harness import DEADLINE_S, ros_context, spin_until
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState, MagneticField
 from test_adcs_example import CONFIG
+from test_scene import WHEEL_AXES
 from visualization_msgs.msg import MarkerArray
 import yaml
 
+AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 # Every per-sample message type of the plant with the fields its writers change.
 CASES = [
     (QuaternionStamped, ('header.stamp', 'quaternion')),
@@ -118,12 +125,60 @@ def test_what_cannot_be_packed_is_refused_with_the_reason():
     with pytest.raises(UnsupportedLayout, match='no field'):
         CdrLayout(template(Vector3Stamped, 'body'), ('header.stamp', 'vectr'))
     with pytest.raises(UnsupportedLayout, match='not covered'):
-        CdrLayout(MarkerArray(), ('markers',))
+        CdrLayout(WideText(), ('text',))
     message = template(JointState, 'body', 2)
     layout = CdrLayout(message, ('header.stamp', 'velocity', 'effort'))
     message.velocity = [1.0, 2.0, 3.0]
     with pytest.raises(ValueError, match='changed length'):
         layout.serialize(message)
+
+
+def carried(message):
+    """Return the message as the middleware's own bytes carry it (float32 fields rounded)."""
+    return deserialize_message(serialize_message(message), type(message))
+
+
+class WideText:
+    """A message with a field type no plant output has (no common interface has one)."""
+
+    text = ''
+
+    @staticmethod
+    def get_fields_and_field_types():
+        return {'text': 'wstring'}
+
+
+def random_pose(rng):
+    orientation = [rng.gauss(0.0, 1.0) for _ in range(4)]
+    norm = math.sqrt(sum(v * v for v in orientation))
+    return BodyPose(tuple(rng.uniform(-7e6, 7e6) for _ in range(3)),
+                    tuple(v / norm for v in orientation), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize('arrow_sets', [(), (ArrowSet('reaction_wheels', WHEEL_AXES),),
+                                        (ArrowSet('w', WHEEL_AXES[:3]), ArrowSet('m', AXES))])
+def test_the_scene_markers_read_back_through_a_sequence_of_messages(arrow_sets):
+    """Every marker's stamp, action, pose and points, at every frame-id alignment."""
+    rng = random.Random(11)
+    for length in range(9):
+        stamp = Time()
+        scene = SceneMarkers(stamp, 'w' * length, Inertia.from_values([3.0, 4.0, 5.0]), 12.0,
+                             0.0, arrow_sets)
+        layout = CdrLayout(scene.array, MARKERS_CHANGING)
+        assert scene.fill(random_pose(rng), (1.0, 0.0, 0.0)) is not scene.array  # DELETEALL
+        for momentum in ((0.0, 0.0, 0.0), (0.3, -2.0, 1.0), (0.0, 0.0, 0.0)):
+            stamp.sec, stamp.nanosec = rng.randrange(2**31), rng.randrange(10**9)
+            array = scene.fill(random_pose(rng), momentum)
+            assert array is scene.array
+            # The colours are single precision on the wire: compared as the middleware sends.
+            assert deserialize_message(layout.serialize(array), MarkerArray) == \
+                carried(array), length
+    # A path with an index names that element only: the others keep the template's values.
+    layout = CdrLayout(scene.array, ('markers[1].points',))
+    scene.array.markers[2].points[1].x = 4.5
+    read = deserialize_message(layout.serialize(scene.array), MarkerArray)
+    assert read.markers[1] == carried(scene.array).markers[1]
+    assert read.markers[2].points[1].x != 4.5
 
 
 class RecordingPublisher:
@@ -147,12 +202,11 @@ def test_the_sender_publishes_bytes_and_falls_back_to_the_message_object_with_a_
     # The construction's probe values went into a copy, not into the message.
     assert message.vector.x == 0.0 and message.header.stamp.sec == 0
 
-    markers = MarkerArray()
-    send = output_sender(publisher, markers, ('markers',), said.append)
-    send(markers)
-    assert publisher.published[-1] is markers
-    assert said == ['publishing recorded as a message object: markers: '
-                    'sequence<visualization_msgs/Marker> is not covered']
+    text = WideText()
+    send = output_sender(publisher, text, ('text',), said.append)
+    send(text)
+    assert publisher.published[-1] is text
+    assert said == ['publishing recorded as a message object: text: wstring is not covered']
 
 
 def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place(monkeypatch):
@@ -191,11 +245,13 @@ def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(m
         node = AttitudeNode(context=context, parameter_overrides=[
             Parameter(name, value=value) for name, value in settings.items()])
         executor.add_node(node)
-        spin_until(executor, lambda: len(packed) >= 400, DEADLINE_S, '400 packed messages')
+        spin_until(executor, lambda: len(packed) >= 400 and MarkerArray in
+                   {t for t, _, _ in packed}, DEADLINE_S, '400 packed messages, markers too')
     for message_type, data, message in packed:
-        assert deserialize_message(data, message_type) == message, message_type.__name__
+        assert deserialize_message(data, message_type) == carried(message), message_type.__name__
     # Which topic a message was: its type and frame (the sensors' frames are their own).
-    seen = {(t.__name__, getattr(m, 'header', m).frame_id if t is not Clock else '')
+    seen = {(t.__name__, '' if t is Clock else
+             m.markers[0].header.frame_id if t is MarkerArray else m.header.frame_id)
             for t, _, m in packed}
     assert seen == {
         ('QuaternionStamped', 'world'), ('Vector3Stamped', 'world'),  # quaternion, euler, H
@@ -203,4 +259,4 @@ def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(m
         ('PoseStamped', 'world'), ('JointState', 'body'), ('PointStamped', 'world'),
         ('QuaternionStamped', 'lvlh'), ('MagneticField', 'body'), ('Imu', 'gyro_a'),
         ('Imu', 'tracker_a'), ('MagneticField', 'mag_a'), ('Vector3Stamped', 'sun_a'),
-        ('Clock', '')}
+        ('MarkerArray', 'world'), ('Clock', '')}

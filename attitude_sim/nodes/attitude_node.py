@@ -64,10 +64,10 @@ from std_srvs.srv import SetBool, Trigger
 MAX_WAKE_PERIOD_S = 0.01
 # A step integrated later than one wake period plus this after it fell due counts as late.
 LATE_MARGIN_NS = 2_000_000
-# Wall time of integration per timer callback, s. One executor cycle costs about as much as two
-# samples, so one sample per callback would halve the speed as fast as possible; the budget
-# bounds how long torque commands and service calls wait.
-BURST_BUDGET_S = 0.002
+# Wall time of integration per timer callback, s. One executor cycle (~0.3 ms) costs about as
+# much as a sample: with 2 ms bursts it took ~12 % of the node's time as fast as possible, with
+# 4 ms ~6 %. The budget bounds how long torque commands and service calls wait then.
+BURST_BUDGET_S = 0.004
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
 WARN_THROTTLE_S = 2.0

@@ -17,8 +17,8 @@ little endian, ``00 01 00 00``), then the fields in declaration order, each prim
 to its size (at most 8) from the end of that header (an empty sequence aligns nothing after
 its count); a string is its ``uint32`` length including the terminating NUL, then its bytes
 and the NUL; a sequence is its ``uint32`` count and then its elements; a fixed array its
-elements. Strings and sequence lengths are the template's: they must not change afterwards
-(the plant's frame ids and wheel names do not).
+elements (primitives or messages). Strings and sequence lengths are the template's: they must
+not change afterwards (the plant's frame ids, wheel names and markers do not).
 
 :func:`output_sender` checks a layout when it is made: it fills every changing field with a
 distinct value, deserialises the packed bytes with the middleware's own serialiser and compares
@@ -28,6 +28,7 @@ host, a field type not covered here) it publishes the message object as before.
 
 import copy
 import operator
+import re
 import struct
 import sys
 
@@ -40,6 +41,7 @@ _PRIMITIVES = {
     'boolean': '?', 'octet': 'B', 'uint8': 'B', 'int8': 'b', 'int16': 'h', 'uint16': 'H',
     'int32': 'i', 'uint32': 'I', 'int64': 'q', 'uint64': 'Q', 'float': 'f', 'double': 'd',
 }
+_INDEX = re.compile(r'\[\d+\]')
 
 
 class UnsupportedLayout(ValueError):
@@ -79,7 +81,9 @@ class CdrLayout:
         The template: its strings and sequence lengths are fixed from now on.
     changing : sequence of str
         Dotted paths of the fields that change (a path naming a nested message stands for all
-        of its fields), e.g. ``('header.stamp', 'vector')``.
+        of its fields), e.g. ``('header.stamp', 'vector')``. Through a sequence or array of
+        messages a path names that field of every element (``'markers.pose'``), or of one
+        (``'markers[2].pose'``).
 
     Raises
     ------
@@ -110,13 +114,31 @@ class CdrLayout:
             element, count = _split_type(type_string)
             if element == 'string' or element.startswith('string<'):
                 offset = (self._string(path, value, offset) if count is None else
-                          self._strings(path, value, count, offset))
+                          self._each(path, value, count, offset, self._string))
             elif element in _PRIMITIVES:
                 offset = self._primitive(path, _PRIMITIVES[element], value, count, offset)
-            elif count is None and hasattr(value, 'get_fields_and_field_types'):
-                offset = self._walk(value, path + '.', offset)
-            else:  # wstring, char, arrays of messages: not in the plant's outputs
+            elif '/' in element:  # a message type: one, or a sequence or array of them
+                offset = (self._message(path, value, offset) if count is None else
+                          self._each(path, value, count, offset, self._message))
+            else:  # wstring, char: not in the plant's outputs
                 raise UnsupportedLayout('%s: %s is not covered' % (path, type_string))
+        return offset
+
+    def _message(self, path, value, offset):
+        return self._walk(value, path + '.', offset)
+
+    def _count(self, values, offset):
+        """Write a sequence's ``uint32`` element count; return where its elements start."""
+        offset += -offset % 4
+        self._pieces.append((offset, 'I', (len(values),)))
+        return offset + 4
+
+    def _each(self, path, values, count, offset, write):
+        """Write a sequence (count -1) or fixed array of strings or messages, in order."""
+        if count == -1:
+            offset = self._count(values, offset)
+        for index, item in enumerate(values):
+            offset = write('%s[%d]' % (path, index), item, offset)
         return offset
 
     def _string(self, path, value, offset):
@@ -128,21 +150,10 @@ class CdrLayout:
         self._pieces.append((offset, 'I%ds' % len(data), (len(data), data)))
         return offset + 4 + len(data)
 
-    def _strings(self, path, value, count, offset):
-        if count == -1:
-            offset += -offset % 4
-            self._pieces.append((offset, 'I', (len(value),)))
-            offset += 4
-        for index, item in enumerate(value):
-            offset = self._string('%s[%d]' % (path, index), item, offset)
-        return offset
-
     def _primitive(self, path, code, value, count, offset):
         size = struct.calcsize('<' + code)
         if count == -1:
-            offset += -offset % 4
-            self._pieces.append((offset, 'I', (len(value),)))
-            offset += 4
+            offset = self._count(value, offset)
             count = len(value)
         values = (value,) if count is None else tuple(value)
         if values:  # an empty sequence ends at its count: no alignment for no element
@@ -162,7 +173,7 @@ class CdrLayout:
                 runs.extend(self._scalar_run(group))
                 group = []
                 runs.append((struct.Struct('<' + leaf.struct_format).pack_into, 4 + leaf.offset,
-                             operator.attrgetter(leaf.path), True, leaf.count))
+                             _getter(leaf.path), True, leaf.count))
                 continue
             # A field in between (a string, a constant) must keep its bytes: a new run.
             if group and any(group[-1].offset < o < leaf.offset for o in offsets):
@@ -180,10 +191,15 @@ class CdrLayout:
         for leaf in group:
             fmt += 'x' * (leaf.offset - end) + leaf.code
             end = leaf.offset + struct.calcsize('<' + leaf.code)
-        getter = operator.attrgetter(*(leaf.path for leaf in group))
+        paths = [leaf.path for leaf in group]
         if len(group) == 1:
-            single = getter
+            single = _getter(paths[0])
             getter = lambda message: (single(message),)  # noqa: E731 (one value: a tuple too)
+        elif not any('[' in path for path in paths):
+            getter = operator.attrgetter(*paths)  # several paths: a tuple of their values
+        else:
+            getters = [_getter(path) for path in paths]
+            getter = lambda message: [get(message) for get in getters]  # noqa: E731
         return ((struct.Struct(fmt).pack_into, 4 + group[0].offset, getter, False, None),)
 
     def serialize(self, message):
@@ -200,7 +216,25 @@ class CdrLayout:
 
 def _within(path, changing):
     """Whether the field ``path`` is (inside) the changing path ``changing``."""
-    return path == changing or path.startswith(changing + '.')
+    return any(name == changing or name.startswith((changing + '.', changing + '['))
+               for name in (path, _INDEX.sub('', path)))
+
+
+def _getter(path):
+    """Return ``get(message)``: the field at a dotted path, indices (``a[2].b``) included."""
+    if '[' not in path:
+        return operator.attrgetter(path)
+    steps = []
+    for part in path.split('.'):
+        name, *indices = part.replace(']', '').split('[')
+        steps.append(operator.attrgetter(name))
+        steps.extend(operator.itemgetter(int(index)) for index in indices)
+
+    def get(message):
+        for step in steps:
+            message = step(message)
+        return message
+    return get
 
 
 def check_layout(layout, message):
@@ -209,7 +243,9 @@ def check_layout(layout, message):
 
     Every changing value of ``message`` (each element of an array too) gets a value of its own
     first (pass a copy), so a field packed in another's place shows; the packed bytes are then
-    read back with the middleware's deserialiser and compared with the message.
+    read back with the middleware's deserialiser and compared with the message as the
+    middleware's own bytes carry it (a ``float`` field holds a Python float: the wire rounds
+    it to single precision).
     """
     if sys.byteorder != 'little':
         return 'a big-endian host'
@@ -218,11 +254,12 @@ def check_layout(layout, message):
     serial = 0
     for leaf in layout._leaves:
         parent_path, _, name = leaf.path.rpartition('.')
-        parent = operator.attrgetter(parent_path)(message) if parent_path else message
+        parent = _getter(parent_path)(message) if parent_path else message
         values = [_probe_value(leaf.code, serial + k) for k in range(leaf.count or 1)]
         serial += len(values)
         setattr(parent, name, values[0] if leaf.count is None else values)
-    if deserialize_message(layout.serialize(message), type(message)) != message:
+    carried = deserialize_message(serialize_message(message), type(message))
+    if deserialize_message(layout.serialize(message), type(message)) != carried:
         return 'the packed bytes do not read back as the message'
     return None
 

@@ -21,8 +21,9 @@ from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vect
                                          stamp_from_nanoseconds)
 from attitude_sim.nodes.parameters import ParameterSpec, Range
 from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, row_of, TF_AVAILABLE, topic_of
-from attitude_sim.nodes.visualization import (mount_transforms, POSE_CHANGING, PoseMessages,
-                                              SceneMarkers)
+from attitude_sim.nodes.visualization import (MARKERS_CHANGING, mount_transforms,
+                                              POSE_CHANGING, PoseMessages, SceneMarkers,
+                                              TF_CHANGING)
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
@@ -147,8 +148,10 @@ class SampleOutputs:
                 'TF off: tf2_msgs cannot be imported here (the PyPI ROS 2 wheels lack it); '
                 'attitude/odometry and attitude/pose carry the same pose')
         else:
-            tf = TFMessage(transforms=[self._poses.transform])  # a sequence of messages: as is
-            self._writers.append((tf, table_publisher(node, row_of('/tf'), TF_QOS).publish, None))
+            tf = TFMessage(transforms=[self._poses.transform])
+            self._writers.append((tf, output_sender(
+                table_publisher(node, row_of('/tf'), TF_QOS), tf, TF_CHANGING,
+                node.get_logger().info), None))
             if mounts:
                 self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
                 self._pub_static = table_publisher(node, row_of('/tf_static'), TF_STATIC_QOS)
@@ -159,6 +162,8 @@ class SampleOutputs:
             self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))
+            self._send_markers = output_sender(self._pub_markers, self._markers.array,
+                                               MARKERS_CHANGING, node.get_logger().info)
             self._marker_schedule = Decimator(values['markers_rate'])
 
         clock = row_of('/clock')
@@ -185,8 +190,10 @@ class SampleOutputs:
             self._pub_static.publish(self._static)  # once, with the first sample
             self._static = None
         if self._markers is not None and self._marker_schedule.due(sample.time_ns):
-            self._pub_markers.publish(self._markers.fill(
-                pose or body_pose(sample), sample.angular_momentum))
+            array = self._markers.fill(pose or body_pose(sample), sample.angular_momentum)
+            # The first array, with its DELETEALL, has a shape of its own: published as is.
+            (self._send_markers if array is self._markers.array else
+             self._pub_markers.publish)(array)
 
 
 def _fill_quaternion(message, sample):

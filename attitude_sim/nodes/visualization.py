@@ -86,6 +86,10 @@ def mount_transforms(body_frame, mounts, stamp):
 
 #: The fields of the pose messages that :meth:`PoseMessages.fill` changes (besides the stamp).
 POSE_CHANGING = {'odometry': ('pose.pose', 'twist.twist'), 'pose': ('pose',)}
+#: The fields of every marker that :meth:`SceneMarkers.fill` may change (the stamp included).
+MARKERS_CHANGING = ('markers.header.stamp', 'markers.action', 'markers.pose', 'markers.points')
+#: The fields of the TF message (``inertial -> body``) that :meth:`PoseMessages.fill` changes.
+TF_CHANGING = ('transforms.header.stamp', 'transforms.transform')
 
 
 class PoseMessages:
@@ -182,13 +186,15 @@ class SceneMarkers:
                                                self.axis_length * arrow_set.length_factor)
                                    for i in range(len(arrow_set.directions))])
                       for arrow_set in arrow_sets]
+        markers = [self._body, *self._axes, self._momentum,
+                   *(marker for _, markers in self._sets for marker in markers)]
+        #: The array of every update after the first, always these markers (its shape is
+        #: fixed: ``MARKERS_CHANGING`` names what changes).
+        self.array = MarkerArray(markers=markers)
         # The first array clears what an earlier run (other arrow sets, say) left in a viewer.
         clear = Marker(action=Marker.DELETEALL)
         clear.header.stamp, clear.header.frame_id = stamp, inertial_frame
-        self._markers = [self._body, *self._axes, self._momentum,
-                         *(marker for _, markers in self._sets for marker in markers)]
-        self.array = MarkerArray(markers=[clear, *self._markers])
-        self._first = True
+        self._first = MarkerArray(markers=[clear, *markers])
 
     def _marker(self, namespace, marker_id, kind, rgba):
         marker = Marker(ns=namespace, id=marker_id, type=kind, action=Marker.ADD)
@@ -209,12 +215,11 @@ class SceneMarkers:
         """
         Show the body at pose ``body`` with angular momentum ``momentum`` (``H_I``, N m s).
 
-        Returns the ``MarkerArray`` to publish (the first one begins with a DELETEALL).
+        Returns the ``MarkerArray`` to publish: :attr:`array`, but the first time an array
+        that begins with a DELETEALL.
         """
-        if self._first:
-            self._first = False
-        else:
-            self.array.markers = self._markers
+        array = self.array if self._first is None else self._first
+        self._first = None
         set_vector3(self._body.pose.position, body.position)
         set_quaternion(self._body.pose.orientation, box_orientation(body, self.box))
         for marker, points in zip(self._axes, arrow_points(body, _BODY_AXES, self.axis_length)):
@@ -229,7 +234,7 @@ class SceneMarkers:
             for marker, points in zip(markers, arrow_points(
                     body, arrow_set.directions, self.axis_length * arrow_set.length_factor)):
                 _set_points(marker, points)
-        return self.array
+        return array
 
 
 def _set_points(marker, points):
