@@ -8,7 +8,7 @@ from attitude_sim.nodes.parameters import ParameterError
 from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PART_TOPICS, PLANT_TOPICS,
                                              published_topics, SENSOR_TOPICS, TF_AVAILABLE)
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import PointStamped, PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
@@ -115,6 +115,43 @@ def test_every_output_is_published_from_the_table_with_one_stamp_per_sample():
             assert (transform.header.frame_id, transform.child_frame_id) == ('world', 'body')
             assert list(xyzw(transform.transform.rotation)) == \
                 list(xyzw(quaternions[stamp].quaternion))
+
+
+def test_in_orbit_the_pose_topics_and_markers_carry_the_orbit_position_and_velocity():
+    """REP 105 as the contract says: ECI position, the velocity in body axes in the twist."""
+    topics = {'attitude/odometry': Odometry, 'attitude/pose': PoseStamped,
+              'attitude/markers': MarkerArray, 'attitude/quaternion': QuaternionStamped,
+              'orbit/position': PointStamped, 'orbit/velocity': Vector3Stamped}
+    with ros_context() as (context, executor):
+        node, _, got = rig(context, executor, topics, orbit_altitude=500e3, **FAST)
+        spin_until(executor, lambda: got.count('attitude/markers') >= 3 and all(
+            got.count(t) >= 30 for t in topics if t != 'attitude/markers'), DEADLINE_S,
+            '30 samples in orbit')
+        executor.remove_node(node)
+        node.destroy_node()
+    positions = {stamp_ns(m): xyz(m.point) for m in got.messages['orbit/position']}
+    velocities = {stamp_ns(m): xyz(m.vector) for m in got.messages['orbit/velocity']}
+    quaternions = by_stamp(got.messages['attitude/quaternion'])
+    poses = by_stamp(got.messages['attitude/pose'])
+    checked = 0
+    for message in got.messages['attitude/odometry']:
+        stamp = stamp_ns(message)
+        if stamp not in positions or stamp not in quaternions or stamp not in poses:
+            continue
+        position = positions[stamp]
+        assert 6.8e6 < np.linalg.norm(position) < 6.9e6  # 500 km up: the orbit's, not 0
+        assert list(xyz(message.pose.pose.position)) == list(position)
+        assert list(xyz(poses[stamp].pose.position)) == list(position)
+        in_body = Rotation.from_quat(xyzw(quaternions[stamp].quaternion)).inv().apply(
+            velocities[stamp])
+        assert np.allclose(xyz(message.twist.twist.linear), in_body, rtol=0.0, atol=1e-9)
+        checked += 1
+    assert checked >= 20
+    for array in got.messages['attitude/markers']:
+        stamp = stamp_ns(array.markers[-1])
+        cube = next(m for m in array.markers if m.ns == 'body')
+        if stamp in positions:
+            assert list(xyz(cube.pose.position)) == list(positions[stamp])
 
 
 def test_only_the_selected_outputs_are_published():

@@ -23,9 +23,9 @@ import math
 from typing import NamedTuple
 
 from attitude_sim.core.rotations import (quaternion_conjugate, quaternion_multiply,
-                                         quaternion_rotate_vector, quaternion_to_rotation_matrix,
-                                         rotation_matrix_to_quaternion)
-import numpy as np
+                                         quaternion_rotate_vector, rotation_matrix_to_quaternion)
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.quaternion import _rotate_kernel
 
 _ZERO = (0.0, 0.0, 0.0)
 NANOSECONDS_PER_SECOND = 1_000_000_000
@@ -171,17 +171,19 @@ def arrow_points(pose, directions, length):
         A zero or non-finite direction.
 
     """
-    if not len(directions):
-        return []
-    vectors = np.array(directions, dtype=float).reshape(-1, 3)
-    norms = np.linalg.norm(vectors, axis=1)
-    if not np.all(np.isfinite(norms) & (norms > 0.0)):
-        raise ValueError(f'directions must be finite and non-zero, got {directions!r}')
-    rotation = quaternion_to_rotation_matrix(pose.orientation)
-    start = np.array(pose.position)
-    ends = start + (vectors / norms[:, None]) @ rotation.T * length
-    origin = tuple(pose.position)
-    return [(origin, tuple(float(v) for v in end)) for end in ends]
+    # Plain floats: a handful of arrows a few times a second, where numpy's per-call cost (cold,
+    # between samples) was most of the markers' time.
+    origin = tuple(float(p) for p in pose.position)
+    arrows = []
+    for direction in directions:
+        x, y, z = (float(v) for v in direction)
+        norm = math.hypot(x, y, z)
+        if not 0.0 < norm < math.inf:  # zero, infinite or NaN
+            raise ValueError(f'directions must be finite and non-zero, got {directions!r}')
+        scale = length / norm
+        rotated = _rotate_kernel(MATH, *pose.orientation, x * scale, y * scale, z * scale)
+        arrows.append((origin, tuple(p + r for p, r in zip(origin, rotated))))
+    return arrows
 
 
 def momentum_arrow(pose, momentum, scale, length):

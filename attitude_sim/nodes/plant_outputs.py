@@ -180,7 +180,7 @@ class SampleOutputs:
         stamp_from_nanoseconds(sample.time_ns, self._stamp)
         pose = None
         if self._poses is not None:
-            pose = body_pose(sample)
+            pose = body_pose(sample, sample.position, sample.velocity)  # None: no orbit
             self._poses.fill(pose)
         for message, send, fill in self._writers:
             if fill is not None:
@@ -190,10 +190,12 @@ class SampleOutputs:
             self._pub_static.publish(self._static)  # once, with the first sample
             self._static = None
         if self._markers is not None and self._marker_schedule.due(sample.time_ns):
-            array = self._markers.fill(pose or body_pose(sample), sample.angular_momentum)
-            # The first array, with its DELETEALL, has a shape of its own: published as is.
-            (self._send_markers if array is self._markers.array else
-             self._pub_markers.publish)(array)
+            array = self._markers.fill(pose or body_pose(sample, sample.position),
+                                       sample.angular_momentum)
+            if array is self._markers.array:
+                self._send_markers(array)
+            else:  # the first array, with its DELETEALL: a shape of its own, sent as is
+                self._pub_markers.publish(array)
 
 
 def _fill_quaternion(message, sample):
