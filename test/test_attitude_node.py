@@ -155,6 +155,31 @@ def call(executor, node, service_type, name, request):
     return future.result()
 
 
+def test_a_step_whose_sample_cannot_be_integrated_answers_false_and_so_do_later_ones():
+    with ros_context() as (context, executor):
+        node = plant(context, start_paused=True, **FAST)
+        probe = rclpy_node(context)
+        for each in (node, probe):
+            executor.add_node(each)
+        publisher = probe.create_publisher(Vector3Stamped, 'torque', 10)
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0, DEADLINE_S,
+                   'the torque input')
+        command = Vector3Stamped()
+        command.header.frame_id = 'body'
+        command.vector.x = 1e60  # no step survives it: the plant halts
+        answers = []
+        for _ in range(20):  # the first step publishes t = 0; until the torque is in, more
+            publisher.publish(command)
+            answers.append(call(executor, probe, Trigger, '/attitude_dynamics/step',
+                                Trigger.Request()))
+            if not answers[-1].success:
+                break
+        later = call(executor, probe, Trigger, '/attitude_dynamics/step', Trigger.Request())
+    assert answers[0].success and not answers[-1].success
+    assert answers[-1].message.startswith('halted at t = ')
+    assert (later.success, later.message) == (False, answers[-1].message)
+
+
 def test_pause_stops_publishing_and_reset_republishes_the_initial_state():
     with ros_context() as (context, executor):
         node, probe, got = rig(context, executor, **FAST)

@@ -250,6 +250,30 @@ def test_step_time_limit_pause_and_reset_in_lockstep():
         assert not call(step, Trigger.Request()).success
 
 
+@pytest.mark.parametrize('before, after', [(0.2, 0.3), (0.0, 0.2), (0.2, 0.0)])
+def test_a_new_lockstep_timeout_applies_to_the_wait_in_progress(before, after):
+    """No controller at all: the timeouts (or the repeats of 0) go on after the change."""
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            100.0, lockstep_timeout=before, outputs=['quaternion'])))
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped})
+        for node in (plant, probe):
+            executor.add_node(node)
+        # Two samples (a timeout each), or with 0 the sample t = 0 repeated once.
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= 2, DEADLINE_S,
+                   'two samples before the change')
+        assert plant.set_parameters([Parameter('lockstep_timeout', value=after)])[0].successful
+        count = got.count('attitude/quaternion')
+        spin_until(executor, lambda: got.count('attitude/quaternion') >= count + 2, DEADLINE_S,
+                   'two samples after the change')
+    stamps = [stamp_ns(m) for m in got.messages['attitude/quaternion']]
+    if after:  # timeouts: the plant goes on, one sample per timeout
+        assert stamps[-1] > stamps[count - 1]
+    else:  # for ever: the sample it waits at, repeated
+        assert set(stamps[count:]) == {stamps[count - 1]}
+
+
 def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_it_returns():
     quiet = range(10, 20)  # the samples it does not answer
 

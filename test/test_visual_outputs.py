@@ -154,6 +154,23 @@ def test_in_orbit_the_pose_topics_and_markers_carry_the_orbit_position_and_veloc
             assert list(xyz(cube.pose.position)) == list(positions[stamp])
 
 
+def test_the_first_sample_after_a_reset_shows_the_markers_again():
+    """Even when the reset comes before the next marker update was due (t < 0.2 s)."""
+    with ros_context() as (context, executor):
+        node, probe, got = visual_rig(context, executor, start_paused=True, **FAST)
+        for _ in range(2):  # t = 0 (markers), 0.01 s (none: 5 Hz)
+            assert call(executor, probe, Trigger, '/attitude_dynamics/step',
+                        Trigger.Request()).success
+        assert call(executor, probe, Trigger, '/attitude_dynamics/reset',
+                    Trigger.Request()).success
+        assert call(executor, probe, Trigger, '/attitude_dynamics/step',
+                    Trigger.Request()).success  # t = 0 again
+        spin_until(executor, lambda: got.count('attitude/markers') >= 2 and
+                   got.count('attitude/quaternion') >= 3, DEADLINE_S, 'markers after the reset')
+    assert [stamp_ns(m) for m in got.messages['attitude/quaternion']] == [0, 10_000_000, 0]
+    assert [stamp_ns(a.markers[-1]) for a in got.messages['attitude/markers']] == [0, 0]
+
+
 def test_only_the_selected_outputs_are_published():
     with ros_context() as (context, executor):
         node, _, got = visual_rig(context, executor, outputs=['quaternion', 'pose', 'markers'],

@@ -232,6 +232,10 @@ class Decimator:
         self._next_ns = None
         self._last_ns = None
 
+    def restart(self):
+        """Forget the samples taken: the next one is due (a reset, even to the same time)."""
+        self._next_ns = self._last_ns = None
+
     def due(self, time_ns):
         """Return True when the sample at ``time_ns`` (ns) is one to take."""
         if self._next_ns is not None and self._last_ns <= time_ns < self._next_ns:

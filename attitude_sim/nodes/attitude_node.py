@@ -233,12 +233,17 @@ class AttitudeNode(Node):
         self._wake()
 
     def _set_timeout_timer(self, timeout_s):
-        """Make the lockstep timer: its timeout, or the repeat period if it waits for ever."""
+        """
+        Make the lockstep timer: its timeout, or the repeat period if it waits for ever.
+
+        Made during a wait (a new ``lockstep_timeout``), it runs at once, from now: the wait
+        has no other way to end without a command.
+        """
         if self._timeout_timer is not None:
             self.destroy_timer(self._timeout_timer)
         self._timeout_timer = self.create_timer(timeout_s or LOCKSTEP_REPEAT_PERIOD_S,
                                                 self._on_lockstep_timer, clock=self._steady,
-                                                autostart=False)
+                                                autostart=self._run.gate.waiting())
 
     def _wake(self):
         """Let the stepping timer run again (it cancels itself when it is blocked)."""
@@ -292,6 +297,7 @@ class AttitudeNode(Node):
         """Say loudly that the state can no longer be integrated; repeat it once a second."""
         if self._log_halt.due():
             self.get_logger().error(self._simulator.halt_reason)
+        self._answer_steps(False, self._simulator.halt_reason)  # their sample will not come
         self._publish_diagnostics(self._simulator.sample())
         self._timer.timer_period_ns = int(HALT_REPORT_PERIOD_S * NANOSECONDS_PER_SECOND)
 
@@ -358,6 +364,7 @@ class AttitudeNode(Node):
         self._run.reset()
         for command_input in self._inputs:
             command_input.order.forget()
+        self._outputs.reset()
         self._next_diagnostics_ns = 0
         self._set_pace(self._pacer.real_time_factor)  # also ends a halt's slow report timer
         response.success = True
@@ -378,6 +385,9 @@ class AttitudeNode(Node):
         return response
 
     async def _on_step(self, request, response):
+        if self._simulator.halted:
+            response.success, response.message = False, self._simulator.halt_reason
+            return response
         if not self._run.request_step():
             response.success = False
             response.message = 'not paused: ~/step advances one sample of a paused plant'
@@ -385,9 +395,14 @@ class AttitudeNode(Node):
         answer = Future()
         self._step_answers.append(answer)
         self._wake()
-        response.message = await answer
-        response.success = True
+        response.success, response.message = await answer
         return response
+
+    def _answer_steps(self, success, message):
+        """Answer the waiting ``~/step`` calls: ``(success, message)``."""
+        for answer in self._step_answers:
+            answer.set_result((success, message))
+        self._step_answers.clear()
 
     # -- outputs ------------------------------------------------------------------------------
     def _publish_outputs(self, sample):
@@ -406,9 +421,7 @@ class AttitudeNode(Node):
         self._publish_outputs(sample)
         self._last_sample = sample
         if self._run.published(sample.time_ns, wall_ns):
-            for answer in self._step_answers:
-                answer.set_result(f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
-            self._step_answers.clear()
+            self._answer_steps(True, f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
         if sample.accuracy_exceeded and self._warn_accuracy.due():
             self.get_logger().warning(self._simulator.accuracy_warning)
         if sample.gimbal_lock and not self._gimbal_lock_reported and \

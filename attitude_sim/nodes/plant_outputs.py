@@ -172,6 +172,11 @@ class SampleOutputs:
             table_publisher(node, clock, CLOCK_QOS), self._clock, ('clock',),
             node.get_logger().info) if values['publish_clock'] else None
 
+    def reset(self):
+        """Start over at t = 0: the markers show the first sample after a reset again."""
+        if self._marker_schedule is not None:
+            self._marker_schedule.restart()
+
     def publish(self, sample):
         """Publish one sample on every selected topic (``/clock`` first: its time)."""
         if self._send_clock is not None:
