@@ -17,8 +17,10 @@ from ros_harness import (Collector, DEADLINE_S, ros_context, spin_for, spin_unti
                          start_executable, stop)
 from scipy.spatial.transform import Rotation
 from std_srvs.srv import Trigger
+from test_adcs_example import CONFIG
 from test_attitude_node import call, FAST, MOMENTS, plant, rclpy_node, rig
 from visualization_msgs.msg import MarkerArray
+import yaml
 
 VISUAL_TOPICS = {'attitude/quaternion': QuaternionStamped, 'attitude/body_rates': Vector3Stamped,
                  'attitude/angular_momentum': Vector3Stamped, 'attitude/odometry': Odometry,
@@ -169,6 +171,36 @@ def test_the_first_sample_after_a_reset_shows_the_markers_again():
                    got.count('attitude/quaternion') >= 3, DEADLINE_S, 'markers after the reset')
     assert [stamp_ns(m) for m in got.messages['attitude/quaternion']] == [0, 10_000_000, 0]
     assert [stamp_ns(a.markers[-1]) for a in got.messages['attitude/markers']] == [0, 0]
+
+
+def test_with_wheels_and_magnetorquers_the_markers_show_their_axes():
+    with open(CONFIG) as stream:
+        settings = yaml.safe_load(stream)['/**']['ros__parameters']
+    settings.update(FAST)
+    axes, count = settings['wheel_axes'], len(settings['wheel_names'])
+    wheels = [axes[3 * k:3 * k + 3] for k in range(count)]
+    assert len(wheels) == 4 and settings['magnetorquer_max_dipole']
+    with ros_context() as (context, executor):
+        node, _, got = rig(context, executor, {'attitude/markers': MarkerArray,
+                                               'attitude/quaternion': QuaternionStamped},
+                           **settings)
+        spin_until(executor, lambda: got.count('attitude/markers') >= 2, DEADLINE_S, 'markers')
+        spin_until(executor, lambda: stamp_ns(got.messages['attitude/quaternion'][-1]) >=
+                   stamp_ns(got.messages['attitude/markers'][1].markers[0]), DEADLINE_S,
+                   'the state they show')
+    quaternions = by_stamp(got.messages['attitude/quaternion'])
+    array = got.messages['attitude/markers'][1]
+    attitude = Rotation.from_quat(xyzw(quaternions[stamp_ns(array.markers[0])].quaternion))
+    box = equivalent_box(Inertia.from_values(settings['inertia']), 12.0)  # the default mass
+    length = max(box.sides)
+    shown = {(m.ns, m.id): m for m in array.markers}
+    for namespace, axes, factor in (('reaction_wheels', wheels, 0.7),
+                                    ('magnetorquers', np.eye(3), 0.5)):
+        assert sorted(k for ns, k in shown if ns == namespace) == list(range(len(axes)))
+        for k, axis in enumerate(axes):
+            start, end = (xyz(p) for p in shown[(namespace, k)].points)
+            expected = factor * length * attitude.apply(axis) / np.linalg.norm(axis)
+            assert np.allclose(end - start, expected, atol=1e-12), (namespace, k)
 
 
 def test_only_the_selected_outputs_are_published():

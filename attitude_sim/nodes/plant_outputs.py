@@ -20,10 +20,11 @@ from attitude_sim.nodes.cdr import output_sender
 from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vector3,
                                          stamp_from_nanoseconds)
 from attitude_sim.nodes.parameters import ParameterSpec, Range
+from attitude_sim.nodes.plant_parameters import wheel_axes
 from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, row_of, TF_AVAILABLE, topic_of
 from attitude_sim.nodes.visualization import (MARKERS_CHANGING, mount_transforms,
-                                              POSE_CHANGING, PoseMessages, SceneMarkers,
-                                              TF_CHANGING)
+                                              part_arrow_sets, POSE_CHANGING, PoseMessages,
+                                              SceneMarkers, TF_CHANGING)
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
@@ -103,18 +104,18 @@ class SampleOutputs:
         The plant; logs once whether TF is on.
     values : dict
         The plant's parameter values: ``outputs``, ``inertial_frame_id``, ``body_frame_id``,
-        ``publish_clock``, ``markers_rate``, ``marker_mass``, ``markers_momentum_scale``.
+        ``publish_clock``, ``markers_rate``, ``marker_mass``, ``markers_momentum_scale``, and
+        the parts the markers show (``wheel_names``, ``wheel_axes``,
+        ``magnetorquer_max_dipole``).
     inertia : attitude_sim.core.dynamics.Inertia
         Sizes the body's box in ``attitude/markers``.
-    arrow_sets : sequence of attitude_sim.nodes.visualization.ArrowSet
-        Further arrows for ``attitude/markers`` (reaction-wheel, magnetorquer axes).
     mounts : sequence of (frame_id, translation, rotation)
         Frames fixed in the body (sensors) for ``/tf_static``, see
         :func:`~attitude_sim.nodes.visualization.mount_transforms`.
 
     """
 
-    def __init__(self, node, values, inertia, arrow_sets=(), mounts=()):
+    def __init__(self, node, values, inertia, mounts=()):
         selected = set(values['outputs'])
         inertial, body = values['inertial_frame_id'], values['body_frame_id']
         frames = {'inertial': inertial, 'body': body}
@@ -159,6 +160,8 @@ class SampleOutputs:
 
         self._markers = self._marker_schedule = None
         if 'markers' in selected:
+            arrow_sets = part_arrow_sets(wheel_axes(values)[0],
+                                         bool(values['magnetorquer_max_dipole']))
             self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))

@@ -36,6 +36,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 BODY_NAMESPACE = 'body'
 AXES_NAMESPACE = 'body_axes'
 MOMENTUM_NAMESPACE = 'angular_momentum'
+WHEELS_NAMESPACE = 'reaction_wheels'
+MAGNETORQUERS_NAMESPACE = 'magnetorquers'
 # The axes are as long as the box's longest side (they stick out of it); the other arrows
 # relative to that length.
 MOMENTUM_LENGTH_FACTOR = 1.5
@@ -44,6 +46,8 @@ HEAD_LENGTH_FRACTION = 0.2
 BODY_COLOR = (0.75, 0.75, 0.8, 0.5)  # translucent: the axes inside stay visible
 AXIS_COLORS = ((1.0, 0.0, 0.0, 1.0), (0.0, 0.8, 0.0, 1.0), (0.0, 0.3, 1.0, 1.0))  # REP 103
 MOMENTUM_COLOR = (1.0, 0.8, 0.0, 1.0)
+WHEEL_COLOR = (0.0, 0.8, 0.8, 1.0)
+MAGNETORQUER_COLOR = (0.8, 0.0, 0.8, 1.0)
 _BODY_AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
@@ -143,6 +147,29 @@ class ArrowSet(NamedTuple):
     directions: tuple
     color: tuple = (0.0, 0.8, 0.8, 1.0)
     length_factor: float = 0.7
+
+
+def part_arrow_sets(wheel_axes, magnetorquers):
+    """
+    Return the arrow sets of the spacecraft's parts, as ``attitude/markers`` draws them.
+
+    Parameters
+    ----------
+    wheel_axes : sequence of 3-sequences
+        Each reaction wheel's spin axis, body axes, in wheel order (empty: no wheels): ns
+        ``reaction_wheels``, ids in that order, cyan, 0.7 body-axis lengths.
+    magnetorquers : bool
+        Whether the three magnetorquers (along body x, y, z) are configured: ns
+        ``magnetorquers``, ids 0-2, magenta, 0.5 body-axis lengths.
+
+    """
+    sets = []
+    if wheel_axes:
+        sets.append(ArrowSet(WHEELS_NAMESPACE, tuple(tuple(axis) for axis in wheel_axes),
+                             WHEEL_COLOR, 0.7))
+    if magnetorquers:
+        sets.append(ArrowSet(MAGNETORQUERS_NAMESPACE, _BODY_AXES, MAGNETORQUER_COLOR, 0.5))
+    return sets
 
 
 def _color(rgba):
