@@ -87,3 +87,18 @@ def test_lockstep_waits_at_each_sample_and_a_reset_waits_for_stamp_zero():
     assert run.allowance(0, 10 * MS, 0) == ('waiting', None)
     assert run.gate.classify('torque', 0) == 'current'
     assert run.allowance(0, 10 * MS, 0) == (None, 10 * MS)
+
+
+def test_the_time_limit_counts_the_truth_samples_not_the_sensor_samples_between_them():
+    # With sensors the next sample (a 100 Hz gyro's) may come before the next truth sample
+    # (10 Hz): the limit pauses after the last truth sample at or before it, here 90 ms.
+    run = RunControl()
+    run.time_limit_ns = 95 * MS
+    assert run.allowance(80 * MS, 81 * MS, 0, next_truth_ns=90 * MS) == (None, 81 * MS)
+    assert run.allowance(90 * MS, 91 * MS, 0, next_truth_ns=100 * MS) == ('paused', None)
+    assert run.paused and run.limit_reached
+    assert run.request_step()  # a step goes on to the next truth sample, through the sensors'
+    assert run.allowance(90 * MS, 91 * MS, 0, next_truth_ns=100 * MS) == (None, 91 * MS)
+    assert run.allowance(99 * MS, 100 * MS, 0, next_truth_ns=100 * MS) == (None, 100 * MS)
+    assert run.published(100 * MS, 0)  # the truth sample answers the step
+    assert run.allowance(100 * MS, 101 * MS, 0, next_truth_ns=200 * MS) == ('paused', None)

@@ -8,8 +8,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 from rclpy.parameter import Parameter
-from ros_harness import (DEADLINE_S, ros_context, spin_until, stamp_ns, status_values,
-                         statuses)
+from ros_harness import (DEADLINE_S, ros_context, spin_for, spin_until, stamp_ns,
+                         status_values, statuses)
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu, MagneticField
 from test_attitude_node import FAST, rig
@@ -162,3 +162,25 @@ def test_noise_levels_change_at_run_time_validated_and_the_geometry_is_fixed():
     assert variance[-1] == new_level
     late = [stamp_ns(m) for m in messages[-4:]]  # on the 20 Hz grid from the change on
     assert all(t % 50_000_000 == 0 for t in late) and set(np.diff(late)) == {50_000_000}
+
+
+def test_sim_time_limit_pauses_after_the_last_truth_sample_and_no_sensor_sample_after_it():
+    # publish_rate 10 Hz, gyro 100 Hz: the plant samples at 100 Hz, but the limit counts the
+    # truth samples only, so 0.95 s pauses it after the sample at 0.9 s, before the gyro's 0.91 s.
+    parameters = {**FAST, 'publish_rate': 10.0, 'sensors': ['gyro'], 'gyro.rate': 100.0,
+                  'sim_time_limit': 0.95}
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, SENSOR_TOPICS, **parameters)
+
+        def paused():
+            return [status_values(s) for s in statuses(got.messages['/diagnostics'],
+                                                       'pace and inputs')
+                    if status_values(s)['paused'] == 'true']
+        spin_until(executor, lambda: paused() and got.count('sensors/gyro') >= 91 and
+                   got.count('attitude/quaternion') >= 10, DEADLINE_S, 'the pause at the limit')
+        spin_for(executor, 0.3)  # anything published after the pause would arrive meanwhile
+        executor.remove_node(node)
+        node.destroy_node()
+    assert paused()[0]['simulation_time_s'] == '0.900000000'
+    assert stamps(got, 'attitude/quaternion')[-1] == 900_000_000
+    assert max(stamps(got, 'sensors/gyro')) == 900_000_000

@@ -9,7 +9,9 @@ consults before every stretch of integration (the pace is the pacer's business, 
 - **paused**: nothing is integrated and nothing is published;
 - **step** (while paused): integrate to, and publish, exactly the next sample, then stay paused;
 - **time limit** ("run until"): samples are published up to the last one at or before the limit,
-  then the plant pauses by itself (a step still goes past it);
+  then the plant pauses by itself (a step still goes past it). The limit counts the plant's own
+  (``publish_rate``) samples, the *truth* samples: with sensors the simulator's grid is finer,
+  and the sensor samples after the last truth sample at or before the limit are not produced;
 - **lockstep** (a :class:`~attitude_sim.core.lockstep.LockstepGate`): after each sample, wait
   for its commands before integrating on, and integrate at most to the next sample.
 
@@ -35,7 +37,7 @@ class RunControl:
     stepping : bool
         A step was requested and its sample is not published yet.
     time_limit_ns : int
-        Pause once no further sample lies at or before it; 0 = no limit.
+        Pause once no further truth sample lies at or before it; 0 = no limit.
     limit_reached : bool
         The plant paused itself at the time limit (cleared by :meth:`resume`).
 
@@ -69,16 +71,21 @@ class RunControl:
         if self.gate is not None:
             self.gate.forget()
 
-    def allowance(self, time_ns, next_sample_ns, wall_ns):
+    def allowance(self, time_ns, next_sample_ns, wall_ns, next_truth_ns=None):
         """
         Return ``(blocked, limit_ns)``: may the plant integrate now, and how far.
 
+        ``next_sample_ns`` is the simulator's next sample, ``next_truth_ns`` the next truth
+        (``publish_rate``) sample, the one the time limit counts: later than ``next_sample_ns``
+        when sensors sample in between; None (no sensors) means ``next_sample_ns``.
         ``blocked`` is None, ``'paused'`` or ``'waiting'`` (for lockstep commands);
         ``limit_ns`` the simulation time not to pass (None: no limit of run control's).
         """
         if self.paused and not self.stepping:
             return 'paused', None
-        if not self.stepping and self.time_limit_ns and next_sample_ns > self.time_limit_ns:
+        if next_truth_ns is None:
+            next_truth_ns = next_sample_ns
+        if not self.stepping and self.time_limit_ns and next_truth_ns > self.time_limit_ns:
             self.paused = self.limit_reached = True
             return 'paused', None
         gate = self.gate

@@ -21,8 +21,9 @@ whatever ends the wait.
 Sensors: with any on, the simulator samples on the suite's grid (the least common multiple of
 ``publish_rate`` and the sensor rates, :mod:`attitude_sim.core.sensors.suite`); every sample
 goes to the sensors due at it, and only the ``publish_rate`` samples are the plant's samples
-(state topics, ``~/step``, lockstep waits, diagnostics). With the sensor rates dividing
-``publish_rate`` the two grids are one and the trajectory is the same as without sensors.
+(state topics, ``~/step``, ``sim_time_limit``, lockstep waits, diagnostics). With the sensor
+rates dividing ``publish_rate`` the two grids are one and the trajectory is the same as without
+sensors.
 """
 
 import dataclasses
@@ -259,8 +260,9 @@ class AttitudeNode(Node):
         deadline = time.perf_counter() + BURST_BUDGET_S
         blocked = None
         while True:
-            blocked, limit_ns = run.allowance(simulator.time_ns, simulator.next_sample_ns,
-                                              wall_ns)
+            blocked, limit_ns = run.allowance(
+                simulator.time_ns, simulator.next_sample_ns, wall_ns,
+                None if self._sensors is None else self._sensors.next_truth_ns)
             if blocked:
                 break
             until_ns = simulator.time_ns + chunk_ns

@@ -108,6 +108,11 @@ class SensorSuite:
         """Return the sensor called ``name``."""
         return self._scheduler[name]
 
+    @property
+    def next_truth_ns(self):
+        """Return the next truth (``publish_rate``) instant not taken yet, ns."""
+        return self._truth_grid.next_ns
+
     def set_rates(self, after_ns, publish_rate=None, **sensor_rates):
         """
         Change the truth's and the sensors' rates, from their first instants after ``after_ns``.
