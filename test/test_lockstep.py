@@ -10,6 +10,7 @@ the ROS-free control law): in lockstep the node's trajectory must equal it to th
 from attitude_sim.core.control import SlewController
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.attitude_estimator import AttitudeEstimatorNode
 from attitude_sim.nodes.attitude_node import AttitudeNode
 from attitude_sim.nodes.slew_controller import SlewControllerNode, target_from
 from diagnostic_msgs.msg import DiagnosticArray
@@ -17,10 +18,11 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (Collector, DEADLINE_S, ros_context, run_installed_loop, spin_until,
-                         stamp_ns, start_executable, status_values, statuses)
+from ros_harness import (Collector, DEADLINE_S, ros_context, run_installed_loop, spin_for,
+                         spin_until, stamp_ns, start_executable, status_values, statuses)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import MarkerArray
 
 MOMENTS = [0.185, 0.144, 0.061]
 RATES = [0.02, -0.015, 0.03]
@@ -69,6 +71,16 @@ def quaternion(message):
 
 def vector(message):
     return (message.vector.x, message.vector.y, message.vector.z)
+
+
+def rates(message):
+    v = message.angular_velocity
+    return (v.x, v.y, v.z)
+
+
+def orientation(message):
+    q = message.orientation
+    return (q.x, q.y, q.z, q.w)
 
 
 def pace_counts(got):
@@ -354,3 +366,101 @@ def test_installed_plant_and_controller_close_the_loop_in_lockstep():
     states = unique_by_stamp(got.messages[quaternions], quaternion)
     assert [stamp_ns(m) for m in answers] == [s.time_ns for s in truth]
     assert [quaternion(m) for m in states] == [state.quaternion for state in truth]
+
+
+def run_with_a_late_answer(late_stamp_ns, samples):
+    """
+    Run a lockstep plant with sensors, waiting for ever, answered with one constant torque.
+
+    The sample at ``late_stamp_ns`` is answered only when it comes again (the plant repeats it
+    after a wall second); every other sample at once. Return the messages received.
+    """
+    seen = set()
+
+    def script(k, stamp):
+        if stamp == late_stamp_ns and stamp not in seen:
+            seen.add(stamp)
+            return []
+        return [(stamp, (0.0, 0.001, -0.0005))]
+
+    settings = plant_settings(
+        50.0, **SENSORS_BETWEEN, noise_seed=11, markers_rate=2.0, lockstep_timeout=0.0,
+        start_paused=True, sim_time_limit=(samples - 1) / 50.0)
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(settings))
+        hand = HandController(context, script)
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped, 'sensors/gyro': Imu,
+                                'sensors/star_tracker': Imu, 'attitude/markers': MarkerArray})
+        for node in (plant, hand.node, probe):
+            executor.add_node(node)
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        spin_until(executor, lambda: pause.service_is_ready() and
+                   hand.publisher.get_subscription_count() > 0 and
+                   all(s.get_publisher_count() > 0 for s in probe.subscriptions), DEADLINE_S,
+                   'matched')
+        pause.call_async(SetBool.Request(data=False))
+        last_ns = (samples - 1) * 20_000_000
+        spin_until(executor, lambda: last_ns in {stamp_ns(m) for m in
+                                                 got.messages['attitude/quaternion']},
+                   DEADLINE_S, f'{samples} samples')
+        spin_for(executor, 0.2)
+    return got
+
+
+def test_waiting_for_ever_repeats_the_sample_with_its_sensor_messages_and_no_new_noise():
+    # A controller on the sensors (the estimator on sensors/gyro) that restarts must find the
+    # awaited sample's measurements in the repeat too: the same messages, no new draw, so the
+    # noise afterwards is the seed's as without the repeat. The markers keep their own rate
+    # (markers_rate 2 Hz: the awaited sample at 0.5 s is a markers sample; not repeated).
+    late_ns, samples = 500_000_000, 30
+    got = run_with_a_late_answer(late_ns, samples)
+    reference = run_with_a_late_answer(None, samples)
+
+    def repeated(topic):
+        stamps = [stamp_ns(m) for m in got.messages[topic]]
+        return {stamp for stamp in stamps if stamps.count(stamp) > 1}
+
+    truth = repeated('attitude/quaternion')
+    assert late_ns in truth
+    for topic in ('sensors/gyro', 'sensors/star_tracker'):
+        # Repeated with its sample (a sensor sample between truth samples never is).
+        assert late_ns in repeated(topic) and repeated(topic) <= truth, topic
+    for topic, value in (('attitude/quaternion', quaternion), ('sensors/gyro', rates),
+                         ('sensors/star_tracker', orientation)):
+        repeated = unique_by_stamp(got.messages[topic], value)  # a repeat is the same message
+        assert [(stamp_ns(m), value(m)) for m in repeated] == \
+            [(stamp_ns(m), value(m)) for m in unique_by_stamp(reference.messages[topic], value)]
+    markers = [stamp_ns(m.markers[-1]) for m in got.messages['attitude/markers']]
+    assert markers.count(late_ns) == 1
+
+
+def test_an_estimator_and_controller_started_while_the_plant_waits_for_ever_find_its_sample():
+    # The documented loop through the estimator (gyro at publish_rate), started late: the
+    # plant has published sample 0 and waits for ever; the estimator answers it only from the
+    # repeat's gyro message, and then every sample follows in lockstep.
+    samples = 10
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            50.0, sensors=['gyro'], lockstep_timeout=0.0, sim_time_limit=(samples - 1) / 50.0,
+            **{'gyro.rate': 50.0})))
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'attitude/quaternion': QuaternionStamped,
+                                'torque': Vector3Stamped})
+        for node in (plant, probe):
+            executor.add_node(node)
+        spin_until(executor, lambda: got.count('attitude/quaternion') > 0, DEADLINE_S,
+                   'sample 0')
+        estimator = AttitudeEstimatorNode(context=context, parameter_overrides=overrides(
+            {'initial_quaternion': [0.0, 0.0, 0.0, 1.0]}))
+        controller = SlewControllerNode(
+            context=context, cli_args=['--ros-args', '-r',
+                                       'attitude/quaternion:=estimate/quaternion', '-r',
+                                       'attitude/body_rates:=estimate/body_rates'],
+            parameter_overrides=overrides({'inertia': MOMENTS, 'target_euler_321': TARGET_321,
+                                           **GAINS}))
+        for node in (estimator, controller):
+            executor.add_node(node)
+        wanted = {k * 20_000_000 for k in range(samples)}
+        spin_until(executor, lambda: wanted <= {stamp_ns(m) for m in got.messages['torque']},
+                   DEADLINE_S, f'{samples} samples answered through the estimator')

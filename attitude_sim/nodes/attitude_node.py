@@ -126,7 +126,8 @@ class AttitudeNode(Node):
         self._run = RunControl(paused=values['start_paused'], gate=gate)
         self._run.time_limit_ns = seconds_to_nanoseconds(values['sim_time_limit'])
         self._step_answers = []  # futures of ~/step calls, resolved by the next sample
-        self._last_sample = None
+        self._last_sample = None  # the last truth sample, and its sensor outputs
+        self._last_measurements = ()
         self._gimbal_lock_reported = False
         self._next_diagnostics_ns = 0
 
@@ -322,7 +323,7 @@ class AttitudeNode(Node):
             return
         # Waiting for ever: repeat the sample (same stamp, same state) so that a controller
         # that (re)starts meanwhile, and so missed it on the volatile topics, can answer it.
-        self._publish_outputs(self._last_sample)
+        self._repeat_last_sample()
         if self._warn_waiting.due():
             self.get_logger().warning(
                 f'lockstep: still waiting for the commands of the sample at t = {stamp_s:.9f} s; '
@@ -412,7 +413,20 @@ class AttitudeNode(Node):
         self._outputs.publish(sample)
         self._spacecraft_outputs.publish(sample)
 
+    def _repeat_last_sample(self):
+        """
+        Publish the last truth sample again, as it was: its sensor messages, then its outputs.
+
+        The measurements kept from that sample, not new ones: no noise is drawn, so the sensor
+        streams stay the seed's whatever the repeats. ``attitude/markers`` are not repeated:
+        they keep ``markers_rate`` (their schedule skips a sample time already taken).
+        """
+        if self._last_measurements:
+            self._sensor_outputs.publish(self._last_measurements)  # first, as in _publish
+        self._publish_outputs(self._last_sample)
+
     def _publish(self, sample, wall_ns):
+        measurements = ()
         if self._sensors is not None:
             is_truth, measurements = self._sensors.observe(sample)
             self._sensor_outputs.publish(measurements)  # first: a sample's answer may need them
@@ -421,7 +435,7 @@ class AttitudeNode(Node):
             if not is_truth:
                 return
         self._publish_outputs(sample)
-        self._last_sample = sample
+        self._last_sample, self._last_measurements = sample, measurements
         if self._run.published(sample.time_ns, wall_ns):
             self._answer_steps(True, f'sample at t = {sample.time_ns * 1e-9:.9f} s published')
         if sample.accuracy_exceeded and self._warn_accuracy.due():
