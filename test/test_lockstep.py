@@ -13,7 +13,7 @@ from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from attitude_sim.nodes.attitude_estimator import AttitudeEstimatorNode
 from attitude_sim.nodes.attitude_node import AttitudeNode
 from attitude_sim.nodes.slew_controller import SlewControllerNode, target_from
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
 import rclpy
@@ -145,12 +145,14 @@ class HandController:
         self.script = script
         self.publisher = self.node.create_publisher(Vector3Stamped, 'torque', 10)
         self.samples = []
+        self.sent_ns = []  # each sample's DDS source timestamp: when the plant published it
         self.node.create_subscription(QuaternionStamped, 'attitude/quaternion', self._on_sample,
                                       1000)
 
-    def _on_sample(self, message):
+    def _on_sample(self, message, info):
         k = len(self.samples)
         self.samples.append(message)
+        self.sent_ns.append(info['source_timestamp'])
         for stamp, torque in self.script(k, stamp_ns(message)):
             command = Vector3Stamped()
             command.header.stamp.sec, command.header.stamp.nanosec = divmod(stamp, 10**9)
@@ -325,6 +327,59 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
     # (the commands are constant, so the trajectory is the same either way).
     timeouts = int(pace_counts(got)['lockstep_timeouts'])
     assert len(quiet) <= timeouts <= len(quiet) + 3
+
+
+@pytest.mark.parametrize('factor', [1.0, 2.0])
+def test_after_a_silent_controller_the_plant_never_runs_faster_than_the_factor(factor):
+    # 10 unanswered samples with a 0.25 s timeout: 2.5 s of wall time the plant stood waiting,
+    # more than the 1 s of backlog the pace keeps. That time is not owed: once the controller
+    # answers again, the plant must not race through simulation time to catch it up, and the
+    # pace status (WARN while time is given up) must come back to OK.
+    quiet = range(5, 15)
+    samples = 35
+    period_ns = 100_000_000  # 10 Hz
+
+    def script(k, stamp):
+        return [] if k in quiet else [(stamp, (0.0, 0.0, 0.0005))]
+
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
+            10.0, lockstep_timeout=0.25, real_time_factor=factor, start_paused=True)))
+        hand = HandController(context, script)
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'/diagnostics': DiagnosticArray})
+        for node in (plant, hand.node, probe):
+            executor.add_node(node)
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        spin_until(executor, lambda: pause.service_is_ready() and all(
+            s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
+            and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
+        pause.call_async(SetBool.Request(data=False))
+        spin_until(executor, lambda: len(hand.samples) >= samples, DEADLINE_S,
+                   'samples through the quiet stretch and after it')
+        count = got.count('/diagnostics')
+        spin_until(executor, lambda: len(statuses(got.messages['/diagnostics'][count:],
+                                                  'pace and inputs')) >= 3, DEADLINE_S, 'pace')
+    stamps = [stamp_ns(m) for m in hand.samples]
+    assert stamps[:samples] == [k * period_ns for k in range(samples)]  # none lost, none repeated
+    # Over any stretch of the run, simulation time advanced at most factor times the wall time
+    # between the two publications (source timestamps), plus a slack for a loaded machine
+    # (a sample published late, the next on time). Catching up the silence raced through about
+    # a second of simulation time within a few hundredths of a wall second.
+    slack_ns = 300_000_000 * factor
+    lowest, excess = None, []
+    for stamp, sent in zip(stamps, hand.sent_ns):
+        ahead = stamp - factor * sent  # simulation time ahead of factor * wall time
+        if lowest is not None:
+            excess.append(ahead - lowest)
+        lowest = ahead if lowest is None else min(lowest, ahead)
+    assert max(excess) <= slack_ns, max(excess) * 1e-9
+    # The pace status: OK again once the controller answers (no time given up meanwhile);
+    # the total given up is still reported.
+    pace = statuses(got.messages['/diagnostics'][count:], 'pace and inputs')
+    assert any(status.level == DiagnosticStatus.OK for status in pace), \
+        [(status.level, status.message) for status in pace]
+    assert 'pace_dropped_s' in status_values(pace[-1])
 
 
 def unique_by_stamp(messages, value):

@@ -102,3 +102,19 @@ def test_the_time_limit_counts_the_truth_samples_not_the_sensor_samples_between_
     assert run.allowance(99 * MS, 100 * MS, 0, next_truth_ns=100 * MS) == (None, 100 * MS)
     assert run.published(100 * MS, 0)  # the truth sample answers the step
     assert run.allowance(100 * MS, 101 * MS, 0, next_truth_ns=200 * MS) == ('paused', None)
+
+
+def test_the_end_of_a_lockstep_wait_is_told_once_with_its_wall_times():
+    run = RunControl(gate=LockstepGate(['torque'], timeout_ns=100 * MS))
+    assert run.allowance(0, 0, 5) == (None, 0) and run.wait_ended is None
+    run.published(0, 5 * MS)
+    assert run.allowance(0, 10 * MS, 50 * MS) == ('waiting', None) and run.wait_ended is None
+    run.gate.classify('torque', 0)
+    assert run.allowance(0, 10 * MS, 60 * MS) == (None, 10 * MS)
+    assert run.wait_ended == (5 * MS, 60 * MS)  # answered
+    assert run.allowance(5 * MS, 10 * MS, 70 * MS) == (None, 10 * MS)
+    assert run.wait_ended is None  # once
+    run.published(10 * MS, 80 * MS)
+    assert run.allowance(10 * MS, 20 * MS, 200 * MS) == (None, 20 * MS)
+    assert run.wait_ended == (80 * MS, 200 * MS)  # timed out
+    assert run.gate.timeouts == 1

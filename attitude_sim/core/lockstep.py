@@ -40,6 +40,8 @@ class LockstepGate:
     ----------
     stamp_ns : int or None
         The stamp commands must carry now (None before the first sample).
+    since_ns : int
+        The wall time at which the current (or last) wait began.
     stale, duplicates, future, timeouts : int
         Counts since the start.
 
@@ -51,14 +53,14 @@ class LockstepGate:
         self.stale = self.duplicates = self.future = self.timeouts = 0
         self.stamp_ns = None
         self._received = set()
-        self._since_ns = 0
+        self.since_ns = 0
         self._open = False
 
     def expect(self, stamp_ns, wall_ns):
         """Wait for the commands of the sample stamped ``stamp_ns``, published at ``wall_ns``."""
         self.stamp_ns = int(stamp_ns)
         self._received = set()
-        self._since_ns = int(wall_ns)
+        self.since_ns = int(wall_ns)
         self._open = True
 
     def forget(self):
@@ -86,7 +88,7 @@ class LockstepGate:
 
     def deadline_ns(self):
         """Return the wall time at which waiting ends, or None for "never"."""
-        return self._since_ns + self.timeout_ns if self.timeout_ns else None
+        return self.since_ns + self.timeout_ns if self.timeout_ns else None
 
     def waiting(self):
         """Return True while the plant waits at the sample awaited (commands still count)."""

@@ -17,7 +17,10 @@ Policies (the node asks, the pacer decides):
   but not yet integrated, the excess is given up (the pacer re-anchors at the current state):
   a machine that cannot keep the factor then runs as fast as it can, stays responsive, and does
   not race for minutes once the load is gone. The simulation time given up is counted
-  (:attr:`Pacer.dropped_ns`).
+  (:attr:`Pacer.dropped_ns`; :meth:`Pacer.dropped_since_report` says whether it grew lately).
+- **Waits** (lockstep): the time a wait blocked the plant after its next sample fell due is not
+  owed (:meth:`Pacer.waited`): the pace resumes from the wait's end, so a plant whose controller
+  fell silent never races to catch up; an answer within the sample period costs nothing.
 - **Achieved factor**: simulated seconds per wall second over the last completed window of at
   least :data:`FACTOR_WINDOW_NS` of wall time (:attr:`Pacer.achieved_factor`).
 """
@@ -46,6 +49,7 @@ class Pacer:
     def __init__(self, real_time_factor, allowance_ns):
         self.steps_late = 0
         self.dropped_ns = 0
+        self._dropped_reported_ns = 0
         self.achieved_factor = None
         self.configure(real_time_factor, allowance_ns)
         self.anchor(0, 0)
@@ -93,6 +97,28 @@ class Pacer:
             self._wall_anchor, self._sim_anchor = int(wall_ns), int(sim_ns) + limit
             due = sim_ns + limit
         return due
+
+    def waited(self, since_wall_ns, until_wall_ns, next_sample_ns):
+        """
+        Forgive a wait that blocked the plant from ``since_wall_ns`` to ``until_wall_ns``.
+
+        The plant stood at the sample before ``next_sample_ns`` (lockstep: waiting for its
+        commands). The part of the wait after ``next_sample_ns`` fell due (or after the wait
+        began, if later) is not owed: the pace continues from ``until_wall_ns`` with what was
+        due then, so nothing is caught up faster than the factor. A wait that ends before the
+        next sample is due changes nothing.
+        """
+        if not self._factor:
+            return
+        owed_until = max(int(since_wall_ns), self.due_wall_ns(next_sample_ns))
+        if until_wall_ns > owed_until:
+            self._wall_anchor += int(until_wall_ns) - owed_until
+
+    def dropped_since_report(self):
+        """Return the simulation time (ns) given up since the previous call."""
+        dropped = self.dropped_ns - self._dropped_reported_ns
+        self._dropped_reported_ns = self.dropped_ns
+        return dropped
 
     def account(self, wall_ns, start_sim_ns, end_sim_ns, step_ns):
         """

@@ -40,6 +40,10 @@ class RunControl:
         Pause once no further truth sample lies at or before it; 0 = no limit.
     limit_reached : bool
         The plant paused itself at the time limit (cleared by :meth:`resume`).
+    wait_ended : tuple of int or None
+        ``(since_wall_ns, until_wall_ns)`` of the lockstep wait that the last
+        :meth:`allowance` ended (answered or timed out), else None: for the pacer
+        (:meth:`~attitude_sim.core.pacing.Pacer.waited`).
 
     """
 
@@ -49,6 +53,7 @@ class RunControl:
         self.stepping = False
         self.time_limit_ns = 0
         self.limit_reached = False
+        self.wait_ended = None
 
     def pause(self):
         """Stop integrating (a pending step still completes)."""
@@ -79,8 +84,10 @@ class RunControl:
         (``publish_rate``) sample, the one the time limit counts: later than ``next_sample_ns``
         when sensors sample in between; None (no sensors) means ``next_sample_ns``.
         ``blocked`` is None, ``'paused'`` or ``'waiting'`` (for lockstep commands);
-        ``limit_ns`` the simulation time not to pass (None: no limit of run control's).
+        ``limit_ns`` the simulation time not to pass (None: no limit of run control's). Sets
+        :attr:`wait_ended`.
         """
+        self.wait_ended = None
         if self.paused and not self.stepping:
             return 'paused', None
         if next_truth_ns is None:
@@ -89,8 +96,11 @@ class RunControl:
             self.paused = self.limit_reached = True
             return 'paused', None
         gate = self.gate
-        if gate is not None and gate.stamp_ns == time_ns and not gate.may_advance(wall_ns):
-            return 'waiting', None
+        if gate is not None and gate.stamp_ns == time_ns and gate.waiting():
+            since_ns = gate.since_ns
+            if not gate.may_advance(wall_ns):
+                return 'waiting', None
+            self.wait_ended = (since_ns, int(wall_ns))
         if gate is not None or self.stepping or self.time_limit_ns:
             return None, next_sample_ns
         return None, None

@@ -256,16 +256,21 @@ class AttitudeNode(Node):
         simulator, pacer, run = self._simulator, self._pacer, self._run
         start_ns = simulator.time_ns
         wall_ns = self._steady.now().nanoseconds
-        target_ns = None if run.stepping else pacer.target_ns(wall_ns, start_ns)
         chunk_ns = CHUNK_STEPS * simulator.integration_step_ns
         deadline = time.perf_counter() + BURST_BUDGET_S
         blocked = None
+        first = True
         while True:
             blocked, limit_ns = run.allowance(
                 simulator.time_ns, simulator.next_sample_ns, wall_ns,
                 None if self._sensors is None else self._sensors.next_truth_ns)
             if blocked:
                 break
+            if run.wait_ended is not None:  # the time blocked in lockstep is not owed
+                pacer.waited(*run.wait_ended, simulator.next_sample_ns)
+            if first or run.wait_ended is not None:
+                target_ns = None if run.stepping else pacer.target_ns(wall_ns, simulator.time_ns)
+                first = False
             until_ns = simulator.time_ns + chunk_ns
             for bound in (target_ns, limit_ns):
                 if bound is not None and bound < until_ns:
@@ -496,7 +501,7 @@ class AttitudeNode(Node):
         pacer, run, gate = self._pacer, self._run, self._run.gate
         achieved = pacer.achieved_factor
         level, message = 'OK', 'paused' if run.paused else 'running'
-        if pacer.dropped_ns:
+        if pacer.dropped_since_report():  # falling behind now, not once long ago
             level, message = 'WARN', (
                 f'cannot keep real_time_factor {pacer.real_time_factor:g}: achieved '
                 f'{achieved:.3g}' if achieved is not None else 'falling behind the pace')
