@@ -169,6 +169,8 @@ def test_the_first_sample_after_a_reset_shows_the_markers_again():
                     Trigger.Request()).success  # t = 0 again
         spin_until(executor, lambda: got.count('attitude/markers') >= 2 and
                    got.count('attitude/quaternion') >= 3, DEADLINE_S, 'markers after the reset')
+        executor.remove_node(node)
+        node.destroy_node()  # gone from the graph before the next test looks at it
     assert [stamp_ns(m) for m in got.messages['attitude/quaternion']] == [0, 10_000_000, 0]
     assert [stamp_ns(a.markers[-1]) for a in got.messages['attitude/markers']] == [0, 0]
 
@@ -188,6 +190,8 @@ def test_with_wheels_and_magnetorquers_the_markers_show_their_axes():
         spin_until(executor, lambda: stamp_ns(got.messages['attitude/quaternion'][-1]) >=
                    stamp_ns(got.messages['attitude/markers'][1].markers[0]), DEADLINE_S,
                    'the state they show')
+        executor.remove_node(node)
+        node.destroy_node()  # gone from the graph before the next test looks at it
     quaternions = by_stamp(got.messages['attitude/quaternion'])
     array = got.messages['attitude/markers'][1]
     attitude = Rotation.from_quat(xyzw(quaternions[stamp_ns(array.markers[0])].quaternion))
