@@ -125,12 +125,17 @@ def stop(process, sig=signal.SIGINT, timeout_s=DEADLINE_S):
     """Signal ``process`` and return ``(returncode, stdout, stderr)``."""
     if process.poll() is None:
         process.send_signal(sig)
+    return wait_for_exit(process, timeout_s, repr(sig))
+
+
+def wait_for_exit(process, timeout_s=DEADLINE_S, what='the signal it was sent'):
+    """Return ``(returncode, stdout, stderr)`` once ``process`` ends (killed after the timeout)."""
     try:
         out, err = process.communicate(timeout=timeout_s)
     except subprocess.TimeoutExpired:
         process.kill()
         out, err = process.communicate()
-        raise AssertionError(f'process did not stop on {sig!r}: {err}')
+        raise AssertionError(f'process did not stop on {what}: {err}')
     return process.returncode, out, err
 
 

@@ -22,7 +22,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import deserialize_message
 from ros_harness import (assert_clean_exit, Collector, DEADLINE_S, RELIABLE, ROOT, ros_context,
                          spin_until, stamp_ns, start_executable, status_values, statuses, stop,
-                         TRACEBACK)
+                         TRACEBACK, wait_for_exit)
 from sensor_msgs.msg import Imu
 from std_srvs.srv import SetBool, Trigger
 
@@ -179,14 +179,19 @@ def test_signals_while_services_are_called_flat_out_shut_down_cleanly(sig):
             spin_until(executor, client.service_is_ready, DEADLINE_S, 'the pause service')
             answered = 0
             deadline = time.monotonic() + 20
+            signalled = False
             while process.poll() is None and time.monotonic() < deadline:
                 futures = [client.call_async(SetBool.Request(data=False)) for _ in range(20)]
                 executor.spin_once(timeout_sec=0.001)
                 answered += sum(1 for future in futures if future.done())
                 if answered >= 40 and process.returncode is None:
                     process.send_signal(sig)
+                    signalled = True
                     break
-        returncode, _, err = stop(process, sig)
+        # One signal: a second one (stop() sends its own to a process still running) can land
+        # in the interpreter's finalization, after Python has put the default handlers back,
+        # and end it by the signal (status -2) on a loaded machine.
+        returncode, _, err = wait_for_exit(process) if signalled else stop(process, sig)
         assert_clean_exit(returncode, err, attempt)
 
 
