@@ -202,6 +202,26 @@ def test_pause_stops_publishing_and_reset_republishes_the_initial_state():
     assert [stamp_ns(m) for m in after[:10]] == [k * 10_000_000 for k in range(10)]
 
 
+def test_the_achieved_factor_falls_to_zero_while_paused():
+    def pace():
+        return statuses(got.messages['/diagnostics'], 'pace and inputs')
+
+    def achieved(status):
+        return float(status_values(status)['real_time_factor_achieved'])
+
+    with ros_context() as (context, executor):
+        node, probe, got = rig(context, executor, **FAST)
+        spin_until(executor, lambda: any(achieved(s) > 1.0 for s in pace()
+                                         if status_values(s)['real_time_factor_achieved'] !=
+                                         'n/a'), DEADLINE_S, 'the factor achieved running')
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=True)).success
+        count = len(pace())
+        # The first report after the pause may still cover some running time; the third not.
+        spin_until(executor, lambda: len(pace()) >= count + 3, DEADLINE_S, 'reports paused')
+    assert pace()[-1].message == 'paused' and achieved(pace()[-1]) == 0.0
+
+
 def test_bad_torque_input_is_dropped_without_touching_the_state():
     # NaN, inf and unknown frames, flooded: the trajectory must stay the torque-free one.
     with ros_context() as (context, executor):

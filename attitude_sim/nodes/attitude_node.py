@@ -499,6 +499,10 @@ class AttitudeNode(Node):
     def _on_pace_timer(self):
         """Publish the pace and inputs status (once a second of wall time)."""
         pacer, run, gate = self._pacer, self._run, self._run.gate
+        # No progress since the last burst counts too: paused or waiting, the factor goes to 0.
+        time_ns = self._simulator.time_ns
+        pacer.account(self._steady.now().nanoseconds, time_ns, time_ns,
+                      self._simulator.integration_step_ns)
         achieved = pacer.achieved_factor
         level, message = 'OK', 'paused' if run.paused else 'running'
         if pacer.dropped_since_report():  # falling behind now, not once long ago
