@@ -349,13 +349,21 @@ def test_the_last_command_sent_after_a_flood_is_in_force_and_stays():
                         executor.spin_once(timeout_sec=0)
                 final_sent_ns = time.time_ns()
                 publishers[2].publish(final)
-                # In force within 200 samples of its sending (2 s at this rate: generous for a
-                # loaded machine; the bench measures the latency) ...
-                in_force_ns = final_sent_ns + 2_000_000_000
-                spin_until(executor, lambda: sum(t >= in_force_ns for t, _ in samples) >= 100,
-                           DEADLINE_S, 'samples after the final command')
-                after = [rates for t, rates in samples if t >= in_force_ns]
-                # ... and nothing sent before it ever replaces it.
+
+                def since_final():
+                    return [rates for t, rates in samples if t >= final_sent_ns]
+
+                # Every flood torque changes the rates at every sample, the final zero torque
+                # none: the rates settle only once the final command is in force (how soon is
+                # the bench's business: on a loaded machine the plant works through the floods'
+                # backlog first) ...
+                spin_until(executor, lambda: len(set(since_final()[-100:])) == 1 and
+                           len(since_final()) >= 100, DEADLINE_S, 'the final command in force')
+                settled = len(since_final()) - 100
+                # ... and nothing sent before it replaces it later: 100 more samples unchanged.
+                spin_until(executor, lambda: len(since_final()) >= settled + 200, DEADLINE_S,
+                           'samples after the final command')
+                after = since_final()[settled:]
                 assert set(after) == {after[0]}, round_
                 before = [rates for t, rates in samples if t < flood_sent_ns]
                 assert after[0] != before[-1], round_  # the flood acted before it
