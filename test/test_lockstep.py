@@ -160,6 +160,26 @@ class HandController:
             self.publisher.publish(command)
 
 
+def hand_loop(context, executor, settings, script, topics):
+    """
+    Start a paused plant, a :class:`HandController` and a probe collecting ``topics``.
+
+    Once everything has matched, the plant is un-paused. Returns ``(plant, hand, collector)``.
+    """
+    plant = AttitudeNode(context=context, parameter_overrides=overrides(settings))
+    hand = HandController(context, script)
+    probe = rclpy.create_node('probe', context=context)
+    got = Collector(probe, topics)
+    for node in (plant, hand.node, probe):
+        executor.add_node(node)
+    pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+    spin_until(executor, lambda: pause.service_is_ready() and all(
+        s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
+        and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
+    pause.call_async(SetBool.Request(data=False))
+    return plant, hand, got
+
+
 def test_stale_future_and_duplicate_commands_and_the_last_current_one_wins():
     # The plant moves on as soon as every lockstep input has answered; answers arriving while
     # it still waits replace each other. Here it is paused and stepped once all four answers
@@ -296,19 +316,9 @@ def test_a_controller_that_goes_quiet_costs_timeouts_and_lockstep_resumes_when_i
 
     samples = 101
     with ros_context() as (context, executor):
-        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
-            100.0, lockstep_timeout=0.2, sim_time_limit=1.0, start_paused=True)))
-        hand = HandController(context, script)
-        probe = rclpy.create_node('probe', context=context)
-        got = Collector(probe, {'attitude/quaternion': QuaternionStamped,
-                                '/diagnostics': DiagnosticArray})
-        for node in (plant, hand.node, probe):
-            executor.add_node(node)
-        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
-        spin_until(executor, lambda: pause.service_is_ready() and all(
-            s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
-            and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
-        pause.call_async(SetBool.Request(data=False))
+        plant, hand, got = hand_loop(context, executor, plant_settings(
+            100.0, lockstep_timeout=0.2, sim_time_limit=1.0, start_paused=True), script,
+            {'attitude/quaternion': QuaternionStamped, '/diagnostics': DiagnosticArray})
         spin_until(executor, lambda: got.count('attitude/quaternion') >= samples, DEADLINE_S,
                    'samples through the quiet stretch')
         count = got.count('/diagnostics')
@@ -343,18 +353,9 @@ def test_after_a_silent_controller_the_plant_never_runs_faster_than_the_factor(f
         return [] if k in quiet else [(stamp, (0.0, 0.0, 0.0005))]
 
     with ros_context() as (context, executor):
-        plant = AttitudeNode(context=context, parameter_overrides=overrides(plant_settings(
-            10.0, lockstep_timeout=0.25, real_time_factor=factor, start_paused=True)))
-        hand = HandController(context, script)
-        probe = rclpy.create_node('probe', context=context)
-        got = Collector(probe, {'/diagnostics': DiagnosticArray})
-        for node in (plant, hand.node, probe):
-            executor.add_node(node)
-        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
-        spin_until(executor, lambda: pause.service_is_ready() and all(
-            s.get_publisher_count() > 0 for s in [*probe.subscriptions, *hand.node.subscriptions])
-            and hand.publisher.get_subscription_count() > 0, DEADLINE_S, 'matched')
-        pause.call_async(SetBool.Request(data=False))
+        plant, hand, got = hand_loop(context, executor, plant_settings(
+            10.0, lockstep_timeout=0.25, real_time_factor=factor, start_paused=True), script,
+            {'/diagnostics': DiagnosticArray})
         spin_until(executor, lambda: len(hand.samples) >= samples, DEADLINE_S,
                    'samples through the quiet stretch and after it')
         count = got.count('/diagnostics')
@@ -442,19 +443,9 @@ def run_with_a_late_answer(late_stamp_ns, samples):
         50.0, **SENSORS_BETWEEN, noise_seed=11, markers_rate=2.0, lockstep_timeout=0.0,
         start_paused=True, sim_time_limit=(samples - 1) / 50.0)
     with ros_context() as (context, executor):
-        plant = AttitudeNode(context=context, parameter_overrides=overrides(settings))
-        hand = HandController(context, script)
-        probe = rclpy.create_node('probe', context=context)
-        got = Collector(probe, {'attitude/quaternion': QuaternionStamped, 'sensors/gyro': Imu,
-                                'sensors/star_tracker': Imu, 'attitude/markers': MarkerArray})
-        for node in (plant, hand.node, probe):
-            executor.add_node(node)
-        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
-        spin_until(executor, lambda: pause.service_is_ready() and
-                   hand.publisher.get_subscription_count() > 0 and
-                   all(s.get_publisher_count() > 0 for s in probe.subscriptions), DEADLINE_S,
-                   'matched')
-        pause.call_async(SetBool.Request(data=False))
+        plant, hand, got = hand_loop(context, executor, settings, script, {
+            'attitude/quaternion': QuaternionStamped, 'sensors/gyro': Imu,
+            'sensors/star_tracker': Imu, 'attitude/markers': MarkerArray})
         last_ns = (samples - 1) * 20_000_000
         spin_until(executor, lambda: last_ns in {stamp_ns(m) for m in
                                                  got.messages['attitude/quaternion']},
