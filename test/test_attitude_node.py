@@ -217,9 +217,13 @@ def test_the_achieved_factor_falls_to_zero_while_paused():
         assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
                     SetBool.Request(data=True)).success
         count = len(pace())
-        # The first report after the pause may still cover some running time; the third not.
-        spin_until(executor, lambda: len(pace()) >= count + 3, DEADLINE_S, 'reports paused')
-    assert pace()[-1].message == 'paused' and achieved(pace()[-1]) == 0.0
+        # The factor is over whole windows of at least a second, and the window open at the
+        # pause holds some running time: a report or two may still show that; then 0.
+        spin_until(executor, lambda: any(achieved(s) == 0.0 for s in pace()[count:]),
+                   DEADLINE_S, 'a paused report with the factor 0')
+        zero = next(k for k, s in enumerate(pace()) if k >= count and achieved(s) == 0.0)
+        spin_until(executor, lambda: len(pace()) >= zero + 3, DEADLINE_S, 'two reports more')
+    assert all(s.message == 'paused' and achieved(s) == 0.0 for s in pace()[zero:])
 
 
 def test_bad_torque_input_is_dropped_without_touching_the_state():
