@@ -22,8 +22,8 @@ Python process, ``--echo``) that republishes each ``QuaternionStamped`` unchange
 The node spins with rclpy's C++ EventsExecutor
 (:func:`attitude_sim.nodes.node_main.events_executor`) and reads its inputs with a depth-1000
 queue; the echo rows separate those two effects: the stock
-``SingleThreadedExecutor`` with the contract's depth 10, with depth 1000, and the node's
-executor.
+``SingleThreadedExecutor`` with depth 10 (the plant's state topics'), with depth 1000, and the
+node's executor.
 
 Run: ``source env.sh && python -m bench.bench_conversion_node [--seconds 5]``.
 """
@@ -36,7 +36,7 @@ import sys
 import threading
 import time
 
-from attitude_sim.nodes.conversion_node import ConversionNode, INPUT_QOS, QOS
+from attitude_sim.nodes.conversion_node import ConversionNode, QOS
 from attitude_sim.nodes.node_main import events_executor, run_node
 from bench.common import microseconds_per_call, print_table, start_in_own_graph
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -211,7 +211,7 @@ def pipelines():
     echo = [sys.executable, '-m', 'bench.bench_conversion_node', '--echo']
     echo_topics = ('/echo/in', QuaternionStamped, '/echo/out', QuaternionStamped)
     prefix = '/attitude_converter/'
-    depth = str(INPUT_QOS.depth)
+    depth = str(QOS.depth)
     return {
         'echo, SingleThreadedExecutor, in depth 10': (
             echo + ['stock', '10'], quaternion_message, echo_topics),

@@ -209,8 +209,8 @@ def test_malformed_input_is_dropped_and_the_node_lives_on(capfd):
     good = Rotation.from_euler('ZYX', [0.4, -0.3, 0.2])
     with ros_context() as (context, executor):
         rig = Rig(context, executor)
-        # At most 5 bad messages before each good one, so none is lost to the depth-10
-        # queue: each reaches the node and must be dropped by it.
+        # A few bad messages before each good one, so none is lost to a keep-last queue:
+        # each reaches the node and must be dropped by it.
         for k, values in enumerate([(0, 0, 0, 0), (math.nan, 0, 0, 1), (0, math.inf, 0, 1),
                                     (1e308, 1e308, 1e308, -math.inf)]):
             rig.publishers['quaternion_in'].publish(stamped(QuaternionStamped, k, values))
@@ -310,7 +310,7 @@ def test_a_flood_of_mixed_input_does_not_kill_the_node(capfd):
                 rig.publishers['euler_in'].publish(stamped(Vector3Stamped, k, values[:3]))
             else:
                 rig.publishers['imu_in'].publish(imu(k, values, values[1:]))
-            # Faster than the node takes them: its depth-10 queues overflow, as they may.
+            # Faster than the node takes them: its keep-last queues may overflow.
             executor.spin_once(timeout_sec=0)
         flooded = rig.count('euler_out') + rig.count('quaternion_out')
         # The node still answers: the newest message of a keep-last queue is always delivered.

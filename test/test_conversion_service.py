@@ -22,6 +22,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import pytest
+from rcl_interfaces.msg import ParameterEvent
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
@@ -353,7 +354,7 @@ def test_a_sequence_or_unit_other_than_the_converters_is_refused_and_changes_are
     with converter('sequence:=321') as name, ros_context() as (context, executor):
         probe = rclpy.create_node('probe', context=context)
         replies = f'{name}/quaternion_out'
-        got = Collector(probe, {replies: QuaternionStamped})
+        got = Collector(probe, {replies: QuaternionStamped, '/parameter_events': ParameterEvent})
         client = ConversionClient(probe, name)
         parameters = AsyncParameterClient(probe, name)
         executor.add_node(probe)
@@ -371,11 +372,22 @@ def test_a_sequence_or_unit_other_than_the_converters_is_refused_and_changes_are
             client.convert_euler(rotation.as_euler('ZYX'), '321', TIMEOUT_S)
             wait_for(lambda: got.count(replies) > 0, 'the reply')
             assert got.count(replies) == 1
-            # As `ros2 param set` does, through the parameter services: the client follows.
-            future = parameters.set_parameters([Parameter('sequence', value=313),
-                                                Parameter('degrees', value=True)])
-            wait_for(future.done, 'set_parameters')
-            assert all(result.successful for result in future.result().results)
+
+            def set_parameters(*changes):
+                # As `ros2 param set` does, through the parameter services; then until the
+                # event has reached this process (the probe shares the client's participant),
+                # so it is in the client's queue before any reply, which DDS does not order
+                # against it (the contract: a change whose event comes after the reply is
+                # not seen by that call).
+                events = len(got.messages['/parameter_events'])
+                future = parameters.set_parameters(list(changes))
+                wait_for(future.done, 'set_parameters')
+                assert all(result.successful for result in future.result().results)
+                wait_for(lambda: any(event.node == name and event.changed_parameters for event
+                                     in got.messages['/parameter_events'][events:]),
+                         'the parameter event')
+
+            set_parameters(Parameter('sequence', value=313), Parameter('degrees', value=True))
             # The client has not looked since: its first request in the old terms learns the
             # change while waiting, and is refused instead of answered in the new terms.
             with pytest.raises(ConversionMismatchError):
@@ -385,8 +397,7 @@ def test_a_sequence_or_unit_other_than_the_converters_is_refused_and_changes_are
                                           TIMEOUT_S, degrees=True)
             assert np.allclose(result.quaternion, canonical(rotation.as_quat()), atol=1e-12)
             # Back, and a request that states no terms: the result is in the new ones.
-            future = parameters.set_parameters([Parameter('sequence', value='132')])
-            wait_for(future.done, 'set_parameters')
+            set_parameters(Parameter('sequence', value='132'))
             result = client.convert_quaternion(rotation.as_quat(), TIMEOUT_S)
             assert (result.sequence, result.degrees) == ('132', True)
             assert np.allclose(result.euler, rotation.as_euler('XZY', degrees=True), atol=1e-9)

@@ -45,8 +45,8 @@ the others' replies too. A shutdown of the context ends a waiting call with rclp
 
 Matching. Before each request the call waits (within its timeout) until the request's
 publisher and each reply subscription are matched with the converter, so the first request
-is not lost to DDS discovery. The converter's outputs are keep-last 10: keep fewer than 10
-requests in flight across all callers of one converter.
+is not lost to DDS discovery. The converter's outputs are keep-last 1000: keep fewer than
+1000 requests in flight across all callers of one converter.
 
 Example::
 
@@ -63,7 +63,7 @@ import time
 import typing
 
 from attitude_sim.core.rotations import body_rates_to_euler_rates
-from attitude_sim.nodes.conversion_node import INPUT_QOS, NO_DATA, NODE_NAME, QOS
+from attitude_sim.nodes.conversion_node import NO_DATA, NODE_NAME, QOS
 from attitude_sim.nodes.messages import (all_finite, NANOSECONDS_PER_SECOND, quaternion_values,
                                          set_quaternion, set_vector3, stamp_from_nanoseconds,
                                          vector3_values)
@@ -196,7 +196,7 @@ class ConversionClient:
         # Deep: every caller's replies arrive here, and only this client's are kept.
         self._subscriptions = {
             output: self._node.create_subscription(message_type, f'{converter}/{output}',
-                                                   self._receiver(output), INPUT_QOS)
+                                                   self._receiver(output), QOS)
             for output, message_type in _OUTPUTS.items()}
         self._parameters = None  # {'sequence': str, 'degrees': bool} once read
         self._parameter_events = 0  # events about the converter received

@@ -12,7 +12,7 @@ order of application: ``x`` = third rotation, ``y`` = second, ``z`` = first, so 
 
 Topics (private, so ``-r __ns:=/x`` or ``-r __node:=...`` move them, and each can be remapped
 onto any orientation stream, e.g. ``-r ~/quaternion_in:=/attitude/quaternion``); reliable,
-volatile, outputs depth 10, inputs depth 1000 (see ``INPUT_QOS``); every output carries its
+volatile, keep-last 1000 (see ``QOS``); every output carries its
 input's ``header`` (stamp and frame_id) unchanged:
 
 - ``~/quaternion_in`` (QuaternionStamped) -> ``~/euler_out`` (Vector3Stamped) and
@@ -87,14 +87,14 @@ from sensor_msgs.msg import Imu
 
 NODE_NAME = 'attitude_converter'
 DEFAULT_SEQUENCE = '321'
-# Outputs: reliable, volatile, keep-last 10, as attitude_node's state topics: what
-# `ros2 bag record`, RViz and PlotJuggler ask by default.
-QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-# Inputs: the same policies (so every publisher a depth-10 reader matches, this one matches)
-# but a deeper queue: depth is local to the reader, and at 2 kHz 10 messages are 5 ms, less
-# than one scheduling hiccup of a Python process (a plain rclpy echo loses a third of a 2 kHz
-# stream at depth 10 on a 2-core machine, none at depth 1000: bench/bench_conversion_node.py).
-INPUT_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+# Inputs and outputs: reliable, volatile, keep-last 1000 (every publisher and subscriber a
+# depth-10 endpoint matches, this one matches: depth is not part of QoS matching). Deep on
+# both sides: at 2 kHz 10 messages are 5 ms, less than one scheduling hiccup of a Python
+# process (a plain rclpy echo loses a third of a 2 kHz stream at depth 10 on a 2-core machine,
+# none at depth 1000: bench/bench_conversion_node.py); and a writer's keep-last history
+# overwrites samples a reliable reader has not acknowledged yet, so at depth 10 a reader
+# slowed by a busy machine lost replies that it would otherwise have been sent again.
+QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # Input norms further than this from 1 are normalised with a warning; float32 sources and
 # typed values miss 1 by ~1e-7 and are normalised silently.
 NORM_WARNING = 1e-3
@@ -194,7 +194,7 @@ class ConversionNode(Node):
                 (Imu, '~/imu_in', self._from_imu, 2)):
             counts = self._counts[topic[2:]] = _InputCounts(outputs)
             self.create_subscription(message_type, topic, functools.partial(
-                self._on_input, topic[2:], convert, counts), INPUT_QOS)
+                self._on_input, topic[2:], convert, counts), QOS)
         self._dropped_reported = 0
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', QOS)
         self.create_timer(DIAGNOSTICS_PERIOD_S, self._publish_diagnostics)
