@@ -10,7 +10,9 @@ from a separate process with rclpy:
   publishing: achieved real-time factor with every output (Odometry, Pose and the markers at
   their own 5 Hz included) and with only the state outputs (``outputs`` set to quaternion,
   euler, body_rates, imu, angular_momentum), side by side, against the pure simulator (the
-  same stepping with no ROS) as the baseline in the same run; the machine's load average is
+  same stepping with no ROS) as the baseline in the same run, the probe subscribed to the
+  quaternion and the body rates (the plant does not write a topic nobody subscribes to), and
+  once more with the probe subscribed to every topic; the machine's load average is
   printed with them; and the spacecraft of ``config/cubesat_adcs.yaml`` (four reaction wheels,
   gravity gradient, the magnetic field and magnetorquers: every one of its topics published)
   against its own pure simulator; and every output with all four sensors on at their
@@ -34,8 +36,9 @@ import time
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.messages import message_class
 from attitude_sim.nodes.plant_parameters import build_config, check_combination, PLANT_PARAMETERS
-from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, STATE_OUTPUTS
+from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, PLANT_TOPICS, STATE_OUTPUTS
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -94,9 +97,15 @@ def cpu_seconds(pid):
 
 
 class Probe:
-    """Receives the plant's samples in this process, with receive wall times."""
+    """
+    Receives the plant's samples in this process, with receive wall times.
 
-    def __init__(self, context):
+    It subscribes to ``attitude/quaternion`` and ``attitude/body_rates``; with ``every_topic``
+    to every per-sample topic of the plant too (``attitude/markers`` and ``/clock`` included),
+    so that the plant writes each of them (it skips a topic nobody subscribes to).
+    """
+
+    def __init__(self, context, every_topic=False):
         self.node = rclpy.create_node('bench_probe', context=context)
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
@@ -108,6 +117,12 @@ class Probe:
         self.node.create_subscription(QuaternionStamped, 'attitude/quaternion',
                                       self._on_quaternion, QOS)
         self.torque = self.node.create_publisher(Vector3Stamped, 'torque', 10)
+        if every_topic:
+            for row in PLANT_TOPICS:
+                if row.topic not in {'attitude/quaternion', 'attitude/body_rates', '/tf',
+                                     '/tf_static', '/diagnostics'}:
+                    self.node.create_subscription(message_class(row.type_name), row.topic,
+                                                  lambda _: None, QOS)
 
     def _on_rates(self, message, info):
         stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
@@ -146,7 +161,8 @@ def outputs_argument(outputs):
     return ['-p', f'outputs:=[{", ".join(outputs)}]']
 
 
-def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False, extra=()):
+def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False, extra=(),
+                        every_topic=False):
     if spacecraft:
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                           common=['--params-file', spacecraft_file(), *SPACECRAFT])
@@ -154,7 +170,7 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                           '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]',
                           *outputs_argument(outputs), *extra)
-    probe = Probe(context)
+    probe = Probe(context, every_topic)
     try:
         probe.wait_for_samples()
         _, first_wall, first_stamp, _ = probe.rates[-1]
@@ -262,6 +278,7 @@ def main(argv=None):
         every = as_fast_as_possible(context, args.fast_seconds)
         state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
         every_again = as_fast_as_possible(context, args.fast_seconds)
+        every_heard = as_fast_as_possible(context, args.fast_seconds, every_topic=True)
         load = max(load, os.getloadavg()[0])
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
@@ -276,12 +293,15 @@ def main(argv=None):
         ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
          '-', '-'],
         ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output: real-time factor '
-         '(two runs, around the next)', f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}',
+         '(two runs, around the next; the probe subscribes to quaternion and body rates, the '
+         'others have no subscriber)', f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}',
          f'>= {TARGETS["rtf"]:.0f}',
          verdict(min(every['rtf'], every_again['rtf']) >= TARGETS['rtf'])],
         ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
          f'{state["rtf"]:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
          verdict(state['rtf'] >= TARGETS['rtf_state'])],
+        ['  every output, each topic subscribed by the probe (all written: what a viewer of '
+         'everything costs)', f'{every_heard["rtf"]:.0f}', '-', '-'],
         ['  per CPU second of the node: every output (two runs) / state outputs only',
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],

@@ -22,11 +22,13 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped, PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 import pytest
+import rclpy
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
-from ros_harness import DEADLINE_S, ros_context, spin_until
+from ros_harness import DEADLINE_S, RELIABLE, ros_context, spin_until
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState, MagneticField
+from std_srvs.srv import SetBool
 from test_adcs_example import CONFIG
 from test_scene import WHEEL_AXES
 from visualization_msgs.msg import MarkerArray
@@ -223,9 +225,9 @@ def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place(monkey
     assert publisher.published == [message] and said[0].endswith('broken here')
 
 
-def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(monkeypatch):
-    """The node's own writers (fills and changing lists), every part and sensor configured."""
-    packed = []  # (message type, bytes, the message as filled)
+def record_packing(monkeypatch):
+    """Return the list that records every message packed: (type, bytes, the message as filled)."""
+    packed = []
     serialize = CdrLayout.serialize
 
     def recording(layout, message):
@@ -234,9 +236,34 @@ def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(m
         return data
 
     monkeypatch.setattr(CdrLayout, 'serialize', recording)
+    return packed
+
+
+def packed_topic(message_type, message):
+    """Which topic a packed message was: its type and frame (the sensors' frames are theirs)."""
+    return (message_type.__name__, '' if message_type is Clock else
+            message.markers[0].header.frame_id if message_type is MarkerArray else
+            message.header.frame_id)
+
+
+def subscribe_to_outputs(probe, plant):
+    """Subscribe ``probe`` to every topic ``plant`` writes per sample; return 'all matched'."""
+    publishers = [p for p in plant.publishers
+                  if p.topic_name not in ('/parameter_events', '/tf_static')]
+    for publisher in publishers:
+        probe.create_subscription(publisher.msg_type, publisher.topic_name, lambda _: None,
+                                  RELIABLE)
+    return lambda: all(p.get_subscription_count() > 0 for p in publishers)
+
+
+def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(monkeypatch):
+    """The node's own writers (fills and changing lists), every part and sensor configured."""
+    packed = record_packing(monkeypatch)
     with open(CONFIG) as stream:
         settings = yaml.safe_load(stream)['/**']['ros__parameters']
-    settings.update(real_time_factor=5.0, publish_clock=True)
+    # The sun sensor without its field of view: at t = 0 the Sun is outside the 60 deg cone.
+    settings.update(real_time_factor=5.0, publish_clock=True, start_paused=True)
+    settings['sun.fov_half_angle_deg'] = 180.0
     sensor_frames = {'gyro': 'gyro_a', 'star_tracker': 'tracker_a', 'magnetometer': 'mag_a',
                      'sun': 'sun_a'}
     assert set(settings['sensors']) == set(sensor_frames)
@@ -244,15 +271,22 @@ def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(m
     with ros_context() as (context, executor):
         node = AttitudeNode(context=context, parameter_overrides=[
             Parameter(name, value=value) for name, value in settings.items()])
+        packed.clear()  # the start-up checks of the layouts: every topic, but not a sample
         executor.add_node(node)
+        # Written only to a subscriber (plant_outputs): a probe listens to every topic, and
+        # the plant runs from t = 0 once they are all matched.
+        probe = rclpy.create_node('probe', context=context)
+        matched = subscribe_to_outputs(probe, node)
+        pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
+        executor.add_node(probe)
+        spin_until(executor, lambda: matched() and pause.service_is_ready(), DEADLINE_S,
+                   'a subscriber on every topic')
+        pause.call_async(SetBool.Request(data=False))
         spin_until(executor, lambda: len(packed) >= 400 and MarkerArray in
                    {t for t, _, _ in packed}, DEADLINE_S, '400 packed messages, markers too')
     for message_type, data, message in packed:
         assert deserialize_message(data, message_type) == carried(message), message_type.__name__
-    # Which topic a message was: its type and frame (the sensors' frames are their own).
-    seen = {(t.__name__, '' if t is Clock else
-             m.markers[0].header.frame_id if t is MarkerArray else m.header.frame_id)
-            for t, _, m in packed}
+    seen = {packed_topic(t, m) for t, _, m in packed}
     assert seen == {
         ('QuaternionStamped', 'world'), ('Vector3Stamped', 'world'),  # quaternion, euler, H
         ('Vector3Stamped', 'body'), ('Imu', 'body'), ('Odometry', 'world'),  # rates, imu

@@ -16,7 +16,8 @@ wall time per callback, towards the simulation time the pacer says is due (or wi
 as fast as possible) and no further than the run control allows, so torque commands, services
 and parameter calls are served between bursts whatever the factor asks of the machine. The
 timer is cancelled while nothing may be integrated (paused, or waiting in lockstep) and reset by
-whatever ends the wait.
+whatever ends the wait. Each burst first reads which outputs have a subscriber: one nobody
+listens to is neither filled nor written (:mod:`attitude_sim.nodes.audience`).
 
 Sensors: with any on, the simulator samples on the suite's grid (the least common multiple of
 ``publish_rate`` and the sensor rates, :mod:`attitude_sim.core.sensors.suite`); every sample
@@ -27,7 +28,7 @@ sensors.
 """
 
 import dataclasses
-
+import functools
 import math
 import sys
 import time
@@ -36,6 +37,7 @@ from attitude_sim.core.lockstep import LockstepGate
 from attitude_sim.core.pacing import Pacer
 from attitude_sim.core.run_control import RunControl
 from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
+from attitude_sim.nodes.audience import Audience
 from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import nanoseconds_from_stamp
 from attitude_sim.nodes.node_main import run_node
@@ -45,7 +47,7 @@ from attitude_sim.nodes.plant_inputs import (CommandInput, CommandRejected, dipo
                                              wheel_command_reader)
 from attitude_sim.nodes.plant_outputs import (DiagnosticsOutput, OUTPUT_PARAMETERS,
                                               SampleOutputs, spacecraft_status,
-                                              SpacecraftOutputs, STATE_QOS, table_sender)
+                                              SpacecraftOutputs, STATE_QOS, table_writer)
 from attitude_sim.nodes.plant_parameters import (build_config, check_combination,
                                                  PLANT_PARAMETERS, seconds_to_nanoseconds)
 from attitude_sim.nodes.sensor_outputs import sensor_diagnostics, SensorOutputs
@@ -110,13 +112,14 @@ class AttitudeNode(Node):
         self._inertial_frame = values['inertial_frame_id']
         self._body_frame = values['body_frame_id']
         self._sensors = self._sensor_outputs = None
+        self._audience = Audience()  # who listens to the outputs: refreshed once per burst
         self._sensor_conditions = {}  # name -> (condition, faults) last reported
         if enabled(values):
             self._sensors = build_sensor_suite(values)
             config = dataclasses.replace(config, publish_rate=self._sensors.sample_rate)
             self._sensor_outputs = SensorOutputs(
                 self, [(name, values[f'{name}.frame_id']) for name in enabled(values)],
-                table_sender)
+                functools.partial(table_writer, audience=self._audience))
 
         self._simulator = AttitudeSimulator(config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -131,12 +134,12 @@ class AttitudeNode(Node):
         self._gimbal_lock_reported = False
         self._next_diagnostics_ns = 0
 
-        self._outputs = SampleOutputs(self, values, config.inertia,
+        self._outputs = SampleOutputs(self, values, config.inertia, self._audience,
                                       mounts=sensor_mounts(values))
         self._wheel_names = values['wheel_names']
         self._spacecraft_outputs = SpacecraftOutputs(
             self, self._simulator.sample(), self._wheel_names,
-            (self._inertial_frame, self._body_frame, values['lvlh_frame_id']))
+            (self._inertial_frame, self._body_frame, values['lvlh_frame_id']), self._audience)
         self._diagnostics = DiagnosticsOutput(self)
         self._reported_timeouts = 0
         self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)
@@ -260,6 +263,7 @@ class AttitudeNode(Node):
         deadline = time.perf_counter() + BURST_BUDGET_S
         blocked = None
         first = True
+        self._audience.refresh()
         while True:
             blocked, limit_ns = run.allowance(
                 simulator.time_ns, simulator.next_sample_ns, wall_ns,
@@ -426,6 +430,7 @@ class AttitudeNode(Node):
         streams stay the seed's whatever the repeats. ``attitude/markers`` are not repeated:
         they keep ``markers_rate`` (their schedule skips a sample time already taken).
         """
+        self._audience.refresh()  # a controller (re)started meanwhile is what it is for
         if self._last_measurements:
             self._sensor_outputs.publish(self._last_measurements)  # first, as in _publish
         self._publish_outputs(self._last_sample)

@@ -10,7 +10,8 @@ Every message of one sample carries the same stamp, the sample's simulation time
 share one ``Time`` object, refilled per sample. One message object per topic is refilled for
 every sample, and published as the CDR bytes :mod:`attitude_sim.nodes.cdr` packs from it
 (only the fields that change per sample are read): rclpy's conversion of a message object costs
-more than the rest of a sample.
+more than the rest of a sample. A topic with no subscriber is neither filled nor written
+(:mod:`attitude_sim.nodes.audience`).
 """
 
 import math
@@ -80,15 +81,18 @@ def table_publisher(node, row, qos=STATE_QOS):
     return create_output_publisher(node, message_class(row.type_name), row.topic, qos)
 
 
-def table_sender(node, row, message, changing, qos=STATE_QOS):
+def table_writer(node, row, message, changing, audience, qos=STATE_QOS):
     """
-    Return ``send(message)`` for a row's per-sample message (see :func:`output_sender`).
+    Return ``(send(message), listened)`` for a row's per-sample message.
 
-    ``message`` is complete but for ``header.stamp`` and the fields ``changing`` names: every
-    other field is fixed from now on.
+    ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it; ``listened`` is the
+    publisher's :class:`~attitude_sim.nodes.audience.Listened` in ``audience``: fill and send
+    only while ``listened.heard``. ``message`` is complete but for ``header.stamp`` and the
+    fields ``changing`` names: every other field is fixed from now on.
     """
-    return output_sender(table_publisher(node, row, qos), message,
-                         ('header.stamp',) + tuple(changing), node.get_logger().info)
+    publisher = table_publisher(node, row, qos)
+    return (output_sender(publisher, message, ('header.stamp',) + tuple(changing),
+                          node.get_logger().info), audience.track(publisher))
 
 
 class SampleOutputs:
@@ -109,18 +113,26 @@ class SampleOutputs:
         ``magnetorquer_max_dipole``).
     inertia : attitude_sim.core.dynamics.Inertia
         Sizes the body's box in ``attitude/markers``.
+    audience : attitude_sim.nodes.audience.Audience
+        Tracks these topics' subscribers; the node refreshes it.
     mounts : sequence of (frame_id, translation, rotation)
         Frames fixed in the body (sensors) for ``/tf_static``, see
         :func:`~attitude_sim.nodes.visualization.mount_transforms`.
 
     """
 
-    def __init__(self, node, values, inertia, mounts=()):
+    def __init__(self, node, values, inertia, audience, mounts=()):
         selected = set(values['outputs'])
         inertial, body = values['inertial_frame_id'], values['body_frame_id']
         frames = {'inertial': inertial, 'body': body}
         self._stamp = Time()  # every header's stamp: one object, refilled per sample
-        self._writers = []  # (message, send(message), fill(message, sample) or None)
+        # (message, send(message), fill(message, sample) or None, Listened)
+        self._writers = []
+
+        def add(message, row, changing, fill=None):
+            send, listened = table_writer(node, row, message, changing, audience)
+            self._writers.append((message, send, fill, listened))
+            return listened
 
         for output, (fill, changing) in _STATE_WRITERS.items():
             if output not in selected:
@@ -131,16 +143,16 @@ class SampleOutputs:
             message.header.frame_id = frames[row.frame]
             if output == 'imu':
                 message.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration
-            self._writers.append((message, table_sender(node, row, message, changing), fill))
+            add(message, row, changing, fill)
 
         self._poses = None
+        self._pose_listened = []  # the Listened of the topics that carry the pose
         if selected & {'odometry', 'pose', 'tf'}:
             self._poses = PoseMessages(self._stamp, inertial, body)
             for output in ('odometry', 'pose'):
                 if output in selected:
-                    message = getattr(self._poses, output)
-                    self._writers.append((message, table_sender(
-                        node, topic_of(output), message, POSE_CHANGING[output]), None))
+                    self._pose_listened.append(add(getattr(self._poses, output),
+                                                   topic_of(output), POSE_CHANGING[output]))
         self._static = None
         if 'tf' not in selected:
             node.get_logger().info("TF off: 'tf' is not in outputs")
@@ -150,9 +162,11 @@ class SampleOutputs:
                 'attitude/odometry and attitude/pose carry the same pose')
         else:
             tf = TFMessage(transforms=[self._poses.transform])
-            self._writers.append((tf, output_sender(
-                table_publisher(node, row_of('/tf'), TF_QOS), tf, TF_CHANGING,
-                node.get_logger().info), None))
+            publisher = table_publisher(node, row_of('/tf'), TF_QOS)
+            listened = audience.track(publisher)
+            self._writers.append((tf, output_sender(publisher, tf, TF_CHANGING,
+                                                    node.get_logger().info), None, listened))
+            self._pose_listened.append(listened)
             if mounts:
                 self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
                 self._pub_static = table_publisher(node, row_of('/tf_static'), TF_STATIC_QOS)
@@ -165,15 +179,19 @@ class SampleOutputs:
             self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))
+            self._markers_listened = audience.track(self._pub_markers)
             self._send_markers = output_sender(self._pub_markers, self._markers.array,
                                                MARKERS_CHANGING, node.get_logger().info)
             self._marker_schedule = Decimator(values['markers_rate'])
 
         clock = row_of('/clock')
         self._clock = message_class(clock.type_name)()
-        self._send_clock = output_sender(
-            table_publisher(node, clock, CLOCK_QOS), self._clock, ('clock',),
-            node.get_logger().info) if values['publish_clock'] else None
+        self._send_clock = None
+        if values['publish_clock']:
+            publisher = table_publisher(node, clock, CLOCK_QOS)
+            self._clock_listened = audience.track(publisher)
+            self._send_clock = output_sender(publisher, self._clock, ('clock',),
+                                             node.get_logger().info)
 
     def reset(self):
         """Start over at t = 0: the markers show the first sample after a reset again."""
@@ -181,23 +199,28 @@ class SampleOutputs:
             self._marker_schedule.restart()
 
     def publish(self, sample):
-        """Publish one sample on every selected topic (``/clock`` first: its time)."""
-        if self._send_clock is not None:
+        """Publish one sample on every selected topic heard (``/clock`` first: its time)."""
+        if self._send_clock is not None and self._clock_listened.heard:
             stamp_from_nanoseconds(sample.time_ns, self._clock.clock)
             self._send_clock(self._clock)
         stamp_from_nanoseconds(sample.time_ns, self._stamp)
         pose = None
-        if self._poses is not None:
-            pose = body_pose(sample, sample.position, sample.velocity)  # None: no orbit
-            self._poses.fill(pose)
-        for message, send, fill in self._writers:
-            if fill is not None:
-                fill(message, sample)
-            send(message)
+        for listened in self._pose_listened:
+            if listened.heard:
+                pose = body_pose(sample, sample.position, sample.velocity)  # None: no orbit
+                self._poses.fill(pose)
+                break
+        for message, send, fill, listened in self._writers:
+            if listened.heard:
+                if fill is not None:
+                    fill(message, sample)
+                send(message)
         if self._static is not None:
             self._pub_static.publish(self._static)  # once, with the first sample
             self._static = None
-        if self._markers is not None and self._marker_schedule.due(sample.time_ns):
+        # The schedule runs whoever listens, so the markers keep their sample times.
+        if self._markers is not None and self._marker_schedule.due(sample.time_ns) and \
+                self._markers_listened.heard:
             array = self._markers.fill(pose or body_pose(sample, sample.position),
                                        sample.angular_momentum)
             if array is self._markers.array:
@@ -278,10 +301,11 @@ class SpacecraftOutputs:
       the true field; covariance 0).
     """
 
-    def __init__(self, node, sample, wheel_names, frames):
+    def __init__(self, node, sample, wheel_names, frames, audience):
         inertial_frame, body_frame, lvlh_frame = frames
+        self._audience = audience
         self._stamp = Time()  # every header's stamp: one object, refilled per sample
-        self._topics = []  # (send(message), message, fill(message, sample))
+        self._topics = []  # (send(message), message, fill(message, sample), Listened)
         if sample.wheel_speeds:
             wheels = JointState(name=list(wheel_names), velocity=sample.wheel_speeds,
                                 effort=sample.wheel_torques)
@@ -301,17 +325,18 @@ class SpacecraftOutputs:
     def _add(self, node, topic, message, frame_id, fill, changing):
         message.header.stamp = self._stamp
         message.header.frame_id = frame_id
-        self._topics.append((table_sender(node, row_of(topic), message, changing), message,
-                             fill))
+        send, listened = table_writer(node, row_of(topic), message, changing, self._audience)
+        self._topics.append((send, message, fill, listened))
 
     def publish(self, sample):
-        """Publish one sample on each of these topics (after the state topics)."""
+        """Publish one sample on each of these topics heard (after the state topics)."""
         if not self._topics:
             return
         stamp_from_nanoseconds(sample.time_ns, self._stamp)
-        for send, message, fill in self._topics:
-            fill(message, sample)
-            send(message)
+        for send, message, fill, listened in self._topics:
+            if listened.heard:
+                fill(message, sample)
+                send(message)
 
 
 def _fill_wheels(message, sample):

@@ -85,13 +85,14 @@ class SensorOutputs:
         The plant.
     sensors : sequence of (name, frame_id)
         The sensors on (names of ``sensors``).
-    sender : callable
-        ``sender(node, row, message, changing)`` returns ``send(message)`` for a topic-table
-        row (the plant's :func:`~attitude_sim.nodes.plant_outputs.table_sender`).
+    writer : callable
+        ``writer(node, row, message, changing)`` returns ``(send(message), listened)`` for a
+        topic-table row (the plant's :func:`~attitude_sim.nodes.plant_outputs.table_writer`
+        with its audience): a message is filled and sent only while ``listened.heard``.
 
     """
 
-    def __init__(self, node, sensors, sender):
+    def __init__(self, node, sensors, writer):
         self._writers = {}
         for name, frame_id in sensors:
             row = row_of(sensor_topic(name))
@@ -100,14 +101,16 @@ class SensorOutputs:
             fill, changing, prepare = _WRITERS[name]
             if prepare is not None:
                 prepare(message)
-            self._writers[name] = (message, sender(node, row, message, changing), fill)
+            self._writers[name] = (message, *writer(node, row, message, changing), fill)
 
     def publish(self, measurements):
-        """Publish the outputs of one sample: ``(sensor, measurement or None)`` pairs."""
+        """Publish the outputs of one sample heard: ``(sensor, measurement or None)`` pairs."""
         for sensor, measurement in measurements:
             if measurement is None:
                 continue
-            message, send, fill = self._writers[sensor.name]
+            message, send, listened, fill = self._writers[sensor.name]
+            if not listened.heard:
+                continue
             stamp_from_nanoseconds(measurement.time_ns, message.header.stamp)
             fill(message, measurement)
             send(message)
