@@ -401,14 +401,17 @@ def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so
             future = parameters.set_parameters([Parameter('max_torque', value=0.5)])
             spin_until(executor, future.done, DEADLINE_S, 'set_parameters')
             assert future.result().results[0].successful
+            # Time is given up only once more than 1 s of wall time's worth is due (the
+            # pace restarts at each resume): a status within 1 s of the last one may say OK.
             count = len(pace(got))
-            spin_until(executor, lambda: len(pace(got)) > count, DEADLINE_S, 'diagnostics')
+            spin_until(executor, lambda: len(pace(got)) > count and
+                       pace(got)[-1].level == DiagnosticStatus.WARN, DEADLINE_S,
+                       'a WARN pace status after the calls')
     finally:
         returncode, _, err = stop(process)
     status = pace(got)[-1]
     assert 0 < achieved(status) < 10000
-    assert status.level == DiagnosticStatus.WARN and 'cannot keep real_time_factor' in \
-        status.message
+    assert 'cannot keep real_time_factor' in status.message
     assert_clean_exit(returncode, err)
 
 

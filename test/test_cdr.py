@@ -17,6 +17,7 @@ from attitude_sim.core.scene import BodyPose
 from attitude_sim.nodes import cdr
 from attitude_sim.nodes.attitude_node import AttitudeNode
 from attitude_sim.nodes.cdr import CdrLayout, check_layout, output_sender, UnsupportedLayout
+from attitude_sim.nodes.outbox import Outbox
 from attitude_sim.nodes.visualization import ArrowSet, MARKERS_CHANGING, SceneMarkers
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PointStamped, PoseStamped, QuaternionStamped, Vector3Stamped
@@ -193,21 +194,31 @@ class RecordingPublisher:
         self.published.append(message)
 
 
-def test_the_sender_publishes_bytes_and_falls_back_to_the_message_object_with_a_reason():
-    publisher, said = RecordingPublisher(), []
+def test_the_sender_queues_bytes_and_falls_back_to_the_message_object_with_a_reason():
+    publisher, said, outbox = RecordingPublisher(), [], Outbox()
     message = template(Vector3Stamped, 'body')
-    send = output_sender(publisher, message, ('header.stamp', 'vector'), said.append)
+    send = output_sender(publisher, message, ('header.stamp', 'vector'), outbox, said.append)
     message.vector.y = -4.0
     send(message)
-    assert isinstance(publisher.published[-1], bytes) and not said
+    message.vector.y = 7.0  # refilled before the outbox is flushed: what was sent stays
+    send(message)
+    assert publisher.published == []  # queued, not yet written
+    outbox.flush()
+    assert all(isinstance(data, bytes) for data in publisher.published) and not said
+    assert [deserialize_message(data, Vector3Stamped).vector.y
+            for data in publisher.published] == [-4.0, 7.0]
     assert deserialize_message(publisher.published[-1], Vector3Stamped) == message
     # The construction's probe values went into a copy, not into the message.
     assert message.vector.x == 0.0 and message.header.stamp.sec == 0
 
     text = WideText()
-    send = output_sender(publisher, text, ('text',), said.append)
+    send = output_sender(publisher, text, ('text',), outbox, said.append)
+    text.text = 'first'
     send(text)
-    assert publisher.published[-1] is text
+    text.text = 'second'
+    outbox.flush()
+    sent = publisher.published[-1]
+    assert sent is not text and sent.text == 'first'  # a copy, made when queued
     assert said == ['publishing recorded as a message object: text: wstring is not covered']
 
 
@@ -221,7 +232,9 @@ def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place(monkey
     # And output_sender then publishes the message object.
     monkeypatch.setattr(cdr, 'check_layout', lambda layout, message: 'broken here')
     publisher, said = RecordingPublisher(), []
-    output_sender(publisher, message, ('header.stamp', 'vector'), said.append)(message)
+    outbox = Outbox()
+    output_sender(publisher, message, ('header.stamp', 'vector'), outbox, said.append)(message)
+    outbox.flush()
     assert publisher.published == [message] and said[0].endswith('broken here')
 
 

@@ -17,7 +17,8 @@ as fast as possible) and no further than the run control allows, so torque comma
 and parameter calls are served between bursts whatever the factor asks of the machine. The
 timer is cancelled while nothing may be integrated (paused, or waiting in lockstep) and reset by
 whatever ends the wait. Each burst first reads which outputs have a subscriber: one nobody
-listens to is neither filled nor written (:mod:`attitude_sim.nodes.audience`).
+listens to is neither filled nor written; a callback's writes are queued and sent when it ends
+(:mod:`attitude_sim.nodes.outbox`).
 
 Sensors: with any on, the simulator samples on the suite's grid (the least common multiple of
 ``publish_rate`` and the sensor rates, :mod:`attitude_sim.core.sensors.suite`); every sample
@@ -37,10 +38,10 @@ from attitude_sim.core.lockstep import LockstepGate
 from attitude_sim.core.pacing import Pacer
 from attitude_sim.core.run_control import RunControl
 from attitude_sim.core.simulator import AttitudeSimulator, NANOSECONDS_PER_SECOND
-from attitude_sim.nodes.audience import Audience
 from attitude_sim.nodes.log_throttle import Throttle
 from attitude_sim.nodes.messages import nanoseconds_from_stamp
 from attitude_sim.nodes.node_main import run_node
+from attitude_sim.nodes.outbox import Outbox
 from attitude_sim.nodes.parameters import DeclaredParameters
 from attitude_sim.nodes.plant_inputs import (CommandInput, CommandRejected, dipole_reader,
                                              merged_wheel_command, torque_reader,
@@ -112,14 +113,14 @@ class AttitudeNode(Node):
         self._inertial_frame = values['inertial_frame_id']
         self._body_frame = values['body_frame_id']
         self._sensors = self._sensor_outputs = None
-        self._audience = Audience()  # who listens to the outputs: refreshed once per burst
+        self._outbox = Outbox()  # the writes of a callback, sent when it ends
         self._sensor_conditions = {}  # name -> (condition, faults) last reported
         if enabled(values):
             self._sensors = build_sensor_suite(values)
             config = dataclasses.replace(config, publish_rate=self._sensors.sample_rate)
             self._sensor_outputs = SensorOutputs(
                 self, [(name, values[f'{name}.frame_id']) for name in enabled(values)],
-                functools.partial(table_writer, audience=self._audience))
+                functools.partial(table_writer, outbox=self._outbox))
 
         self._simulator = AttitudeSimulator(config)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -134,13 +135,13 @@ class AttitudeNode(Node):
         self._gimbal_lock_reported = False
         self._next_diagnostics_ns = 0
 
-        self._outputs = SampleOutputs(self, values, config.inertia, self._audience,
+        self._outputs = SampleOutputs(self, values, config.inertia, self._outbox,
                                       mounts=sensor_mounts(values))
         self._wheel_names = values['wheel_names']
         self._spacecraft_outputs = SpacecraftOutputs(
             self, self._simulator.sample(), self._wheel_names,
-            (self._inertial_frame, self._body_frame, values['lvlh_frame_id']), self._audience)
-        self._diagnostics = DiagnosticsOutput(self)
+            (self._inertial_frame, self._body_frame, values['lvlh_frame_id']), self._outbox)
+        self._diagnostics = DiagnosticsOutput(self, self._outbox)
         self._reported_timeouts = 0
         self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)
         self._inputs = self._command_inputs(values)
@@ -256,6 +257,10 @@ class AttitudeNode(Node):
 
     def _integrate(self):
         """Integrate for one burst, as far as pace and run control allow; publish the samples."""
+        self._integrate_burst()
+        self._outbox.flush()  # the burst's writes, and a halt's status
+
+    def _integrate_burst(self):
         simulator, pacer, run = self._simulator, self._pacer, self._run
         start_ns = simulator.time_ns
         wall_ns = self._steady.now().nanoseconds
@@ -263,7 +268,7 @@ class AttitudeNode(Node):
         deadline = time.perf_counter() + BURST_BUDGET_S
         blocked = None
         first = True
-        self._audience.refresh()
+        self._outbox.refresh()
         while True:
             blocked, limit_ns = run.allowance(
                 simulator.time_ns, simulator.next_sample_ns, wall_ns,
@@ -430,10 +435,11 @@ class AttitudeNode(Node):
         streams stay the seed's whatever the repeats. ``attitude/markers`` are not repeated:
         they keep ``markers_rate`` (their schedule skips a sample time already taken).
         """
-        self._audience.refresh()  # a controller (re)started meanwhile is what it is for
+        self._outbox.refresh()  # a controller (re)started meanwhile is what it is for
         if self._last_measurements:
             self._sensor_outputs.publish(self._last_measurements)  # first, as in _publish
         self._publish_outputs(self._last_sample)
+        self._outbox.flush()
 
     def _publish(self, sample, wall_ns):
         measurements = ()
@@ -535,6 +541,7 @@ class AttitudeNode(Node):
                        ('lockstep_commands_future', str(gate.future))]
         self._diagnostics.publish('pace and inputs', self._simulator.time_ns, level, message,
                                   values)
+        self._outbox.flush()
 
 
 def main(args=None):

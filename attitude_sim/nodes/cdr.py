@@ -274,23 +274,26 @@ def _probe_value(code, index):
     return index + 1
 
 
-def output_sender(publisher, message, changing, log=None):
+def output_sender(publisher, message, changing, outbox, log=None):
     """
-    Return ``send(message)``: publish ``message`` as packed CDR bytes, or as itself.
+    Return ``send(message)``: queue the publish of ``message`` as packed CDR bytes, or as itself.
 
+    ``outbox`` (:class:`~attitude_sim.nodes.outbox.Outbox`) makes the writes when it is
+    flushed; the message may be refilled meanwhile: the bytes, or else a copy, are queued.
     The message's current shape (strings, sequence lengths) is the template; ``changing`` as
     for :class:`CdrLayout`. When the layout cannot be made or does not check out
-    (:func:`check_layout`), ``send`` publishes the message object (and ``log``, if given, is
-    called once with why).
+    (:func:`check_layout`), ``send`` queues a copy of the message object (and ``log``, if
+    given, is called once with why).
     """
     try:
         layout = CdrLayout(message, changing)
         problem = check_layout(layout, copy.deepcopy(message))
     except UnsupportedLayout as error:
         problem = str(error)
+    publish, put = publisher.publish, outbox.put
     if problem is not None:
         if log is not None:
             log('publishing %s as a message object: %s' % (publisher.topic_name, problem))
-        return publisher.publish
-    publish, serialize = publisher.publish, layout.serialize
-    return lambda filled: publish(serialize(filled))
+        return lambda filled: put(publish, copy.deepcopy(filled))
+    serialize = layout.serialize
+    return lambda filled: put(publish, serialize(filled))

@@ -10,10 +10,12 @@ Every message of one sample carries the same stamp, the sample's simulation time
 share one ``Time`` object, refilled per sample. One message object per topic is refilled for
 every sample, and published as the CDR bytes :mod:`attitude_sim.nodes.cdr` packs from it
 (only the fields that change per sample are read): rclpy's conversion of a message object costs
-more than the rest of a sample. A topic with no subscriber is neither filled nor written
-(:mod:`attitude_sim.nodes.audience`).
+more than the rest of a sample. A topic with no subscriber is neither filled nor written, and
+the writes are queued in the node's outbox, which sends them when the callback ends
+(:mod:`attitude_sim.nodes.outbox`).
 """
 
+import copy
 import math
 
 from attitude_sim.core.scene import body_pose, Decimator
@@ -81,18 +83,18 @@ def table_publisher(node, row, qos=STATE_QOS):
     return create_output_publisher(node, message_class(row.type_name), row.topic, qos)
 
 
-def table_writer(node, row, message, changing, audience, qos=STATE_QOS):
+def table_writer(node, row, message, changing, outbox, qos=STATE_QOS):
     """
     Return ``(send(message), listened)`` for a row's per-sample message.
 
-    ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it; ``listened`` is the
-    publisher's :class:`~attitude_sim.nodes.audience.Listened` in ``audience``: fill and send
-    only while ``listened.heard``. ``message`` is complete but for ``header.stamp`` and the
-    fields ``changing`` names: every other field is fixed from now on.
+    ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it, into ``outbox``;
+    ``listened`` is the publisher's :class:`~attitude_sim.nodes.outbox.Listened`: fill and
+    send only while ``listened.heard``. ``message`` is complete but for ``header.stamp`` and
+    the fields ``changing`` names: every other field is fixed from now on.
     """
     publisher = table_publisher(node, row, qos)
-    return (output_sender(publisher, message, ('header.stamp',) + tuple(changing),
-                          node.get_logger().info), audience.track(publisher))
+    return (output_sender(publisher, message, ('header.stamp',) + tuple(changing), outbox,
+                          node.get_logger().info), outbox.track(publisher))
 
 
 class SampleOutputs:
@@ -113,15 +115,16 @@ class SampleOutputs:
         ``magnetorquer_max_dipole``).
     inertia : attitude_sim.core.dynamics.Inertia
         Sizes the body's box in ``attitude/markers``.
-    audience : attitude_sim.nodes.audience.Audience
-        Tracks these topics' subscribers; the node refreshes it.
+    outbox : attitude_sim.nodes.outbox.Outbox
+        Takes the writes and tracks these topics' subscribers; the node refreshes and flushes
+        it.
     mounts : sequence of (frame_id, translation, rotation)
         Frames fixed in the body (sensors) for ``/tf_static``, see
         :func:`~attitude_sim.nodes.visualization.mount_transforms`.
 
     """
 
-    def __init__(self, node, values, inertia, audience, mounts=()):
+    def __init__(self, node, values, inertia, outbox, mounts=()):
         selected = set(values['outputs'])
         inertial, body = values['inertial_frame_id'], values['body_frame_id']
         frames = {'inertial': inertial, 'body': body}
@@ -130,7 +133,7 @@ class SampleOutputs:
         self._writers = []
 
         def add(message, row, changing, fill=None):
-            send, listened = table_writer(node, row, message, changing, audience)
+            send, listened = table_writer(node, row, message, changing, outbox)
             self._writers.append((message, send, fill, listened))
             return listened
 
@@ -153,6 +156,7 @@ class SampleOutputs:
                 if output in selected:
                     self._pose_listened.append(add(getattr(self._poses, output),
                                                    topic_of(output), POSE_CHANGING[output]))
+        self._outbox = outbox
         self._static = None
         if 'tf' not in selected:
             node.get_logger().info("TF off: 'tf' is not in outputs")
@@ -163,8 +167,8 @@ class SampleOutputs:
         else:
             tf = TFMessage(transforms=[self._poses.transform])
             publisher = table_publisher(node, row_of('/tf'), TF_QOS)
-            listened = audience.track(publisher)
-            self._writers.append((tf, output_sender(publisher, tf, TF_CHANGING,
+            listened = outbox.track(publisher)
+            self._writers.append((tf, output_sender(publisher, tf, TF_CHANGING, outbox,
                                                     node.get_logger().info), None, listened))
             self._pose_listened.append(listened)
             if mounts:
@@ -179,9 +183,9 @@ class SampleOutputs:
             self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))
-            self._markers_listened = audience.track(self._pub_markers)
+            self._markers_listened = outbox.track(self._pub_markers)
             self._send_markers = output_sender(self._pub_markers, self._markers.array,
-                                               MARKERS_CHANGING, node.get_logger().info)
+                                               MARKERS_CHANGING, outbox, node.get_logger().info)
             self._marker_schedule = Decimator(values['markers_rate'])
 
         clock = row_of('/clock')
@@ -189,8 +193,8 @@ class SampleOutputs:
         self._send_clock = None
         if values['publish_clock']:
             publisher = table_publisher(node, clock, CLOCK_QOS)
-            self._clock_listened = audience.track(publisher)
-            self._send_clock = output_sender(publisher, self._clock, ('clock',),
+            self._clock_listened = outbox.track(publisher)
+            self._send_clock = output_sender(publisher, self._clock, ('clock',), outbox,
                                              node.get_logger().info)
 
     def reset(self):
@@ -216,7 +220,8 @@ class SampleOutputs:
                     fill(message, sample)
                 send(message)
         if self._static is not None:
-            self._pub_static.publish(self._static)  # once, with the first sample
+            # Once, with the first sample; a copy: its stamp is the one every sample refills.
+            self._outbox.put(self._pub_static.publish, copy.deepcopy(self._static))
             self._static = None
         # The schedule runs whoever listens, so the markers keep their sample times.
         if self._markers is not None and self._marker_schedule.due(sample.time_ns) and \
@@ -225,8 +230,8 @@ class SampleOutputs:
                                        sample.angular_momentum)
             if array is self._markers.array:
                 self._send_markers(array)
-            else:  # the first array, with its DELETEALL: a shape of its own, sent as is
-                self._pub_markers.publish(array)
+            else:  # the first array, with its DELETEALL: a shape of its own, sent as a copy
+                self._outbox.put(self._pub_markers.publish, copy.deepcopy(array))
 
 
 def _fill_quaternion(message, sample):
@@ -271,8 +276,9 @@ class DiagnosticsOutput:
     steps, commands refused, lockstep waits).
     """
 
-    def __init__(self, node):
-        self._publisher = table_publisher(node, row_of('/diagnostics'))
+    def __init__(self, node, outbox):
+        self._publish = table_publisher(node, row_of('/diagnostics')).publish
+        self._outbox = outbox
         self._hardware_id = node.get_fully_qualified_name()
 
     def publish(self, status_name, time_ns, level, message, values):
@@ -282,7 +288,7 @@ class DiagnosticsOutput:
         status.values = [KeyValue(key=key, value=value) for key, value in values]
         array = DiagnosticArray(status=[status])
         stamp_from_nanoseconds(time_ns, array.header.stamp)
-        self._publisher.publish(array)
+        self._outbox.put(self._publish, array)  # a message of its own: queued as it is
 
 
 class SpacecraftOutputs:
@@ -301,9 +307,9 @@ class SpacecraftOutputs:
       the true field; covariance 0).
     """
 
-    def __init__(self, node, sample, wheel_names, frames, audience):
+    def __init__(self, node, sample, wheel_names, frames, outbox):
         inertial_frame, body_frame, lvlh_frame = frames
-        self._audience = audience
+        self._outbox = outbox
         self._stamp = Time()  # every header's stamp: one object, refilled per sample
         self._topics = []  # (send(message), message, fill(message, sample), Listened)
         if sample.wheel_speeds:
@@ -325,7 +331,7 @@ class SpacecraftOutputs:
     def _add(self, node, topic, message, frame_id, fill, changing):
         message.header.stamp = self._stamp
         message.header.frame_id = frame_id
-        send, listened = table_writer(node, row_of(topic), message, changing, self._audience)
+        send, listened = table_writer(node, row_of(topic), message, changing, self._outbox)
         self._topics.append((send, message, fill, listened))
 
     def publish(self, sample):

@@ -88,7 +88,7 @@ class SensorOutputs:
     writer : callable
         ``writer(node, row, message, changing)`` returns ``(send(message), listened)`` for a
         topic-table row (the plant's :func:`~attitude_sim.nodes.plant_outputs.table_writer`
-        with its audience): a message is filled and sent only while ``listened.heard``.
+        with its outbox): a message is filled and sent only while ``listened.heard``.
 
     """
 

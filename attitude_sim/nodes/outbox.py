@@ -1,0 +1,67 @@
+# Copyright 2026 The attitude_sim authors
+# SPDX-License-Identifier: Apache-2.0
+"""
+outbox: attitude_node's writes, made only for topics with a subscriber and sent a burst at once.
+
+Who listens. attitude_node's per-sample outputs are volatile: a message written while no
+subscriber is matched reaches no one, then or later. Filling, packing and writing it would
+still cost a few microseconds per topic and sample (the DDS write alone 2-6 µs), which for a
+dozen topics is a large part of a sample as fast as possible. So each output asks its
+:class:`Listened` before it builds a message, the way ROS 1 publishers skipped serialising for
+no subscriber. The subscriber counts are read at the start of each burst of integration (at
+most the node's burst budget of wall time, a few ms), not per sample: reading one costs about
+1 µs. A subscriber that matches during a burst receives from the next burst on, which it
+cannot tell from having matched a moment later; one that leaves is written to until the next
+burst, as DDS would anyway. ``/tf_static`` and ``/diagnostics`` are always written.
+
+When. The writes of one callback (a burst of samples, a repeated sample, a status) are queued
+in order and sent when it ends (:meth:`Outbox.flush`): a write that wakes a subscriber in
+another process costs 30-100 µs when it comes alone, and a few µs in a run of writes (measured
+on the 2-core development machine, Fast DDS over shared memory). The order of the writes is
+kept; only their wall times move, by at most one burst. Commands are read between callbacks
+anyway, so no controller can answer a sample sooner than the end of the burst it is in.
+"""
+
+
+class Listened:
+    """One publisher and whether it had a matched subscriber at the last :meth:`refresh`."""
+
+    __slots__ = ('publisher', 'heard')
+
+    def __init__(self, publisher):
+        self.publisher = publisher
+        self.heard = True  # until the first refresh: written, as any publisher would
+
+    def refresh(self):
+        """Read the publisher's matched-subscriber count now."""
+        self.heard = self.publisher.get_subscription_count() > 0
+
+
+class Outbox:
+    """The writes one callback of a node makes, and the :class:`Listened` of its outputs."""
+
+    def __init__(self):
+        self._listened = []
+        self._writes = []  # (publish, data) in the order made
+
+    def track(self, publisher):
+        """Return the :class:`Listened` of ``publisher``, refreshed by :meth:`refresh`."""
+        listened = Listened(publisher)
+        self._listened.append(listened)
+        return listened
+
+    def refresh(self):
+        """Read every tracked publisher's subscriber count (once per burst)."""
+        for listened in self._listened:
+            listened.refresh()
+
+    def put(self, publish, data):
+        """Queue ``publish(data)``: ``data`` (bytes or a message) must not change until sent."""
+        self._writes.append((publish, data))
+
+    def flush(self):
+        """Make the queued writes, in order."""
+        writes = self._writes
+        for publish, data in writes:
+            publish(data)
+        writes.clear()
