@@ -12,7 +12,7 @@ from a separate process with rclpy:
   euler, body_rates, imu, angular_momentum), side by side, against the pure simulator (the
   same stepping with no ROS) as the baseline in the same run, the probe subscribed to the
   quaternion and the body rates (the plant does not write a topic nobody subscribes to), and
-  once more with the probe subscribed to every topic; the machine's load average is
+  both once more with the probe subscribed to every topic; the machine's load average is
   printed with them; and the spacecraft of ``config/cubesat_adcs.yaml`` (four reaction wheels,
   gravity gradient, the magnetic field and magnetorquers: every one of its topics published)
   against its own pure simulator; and every output with all four sensors on at their
@@ -279,6 +279,8 @@ def main(argv=None):
         state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
         every_again = as_fast_as_possible(context, args.fast_seconds)
         every_heard = as_fast_as_possible(context, args.fast_seconds, every_topic=True)
+        state_heard = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS,
+                                          every_topic=True)
         load = max(load, os.getloadavg()[0])
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
@@ -300,8 +302,9 @@ def main(argv=None):
         ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
          f'{state["rtf"]:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
          verdict(state['rtf'] >= TARGETS['rtf_state'])],
-        ['  every output, each topic subscribed by the probe (all written: what a viewer of '
-         'everything costs)', f'{every_heard["rtf"]:.0f}', '-', '-'],
+        ['  every output / the state outputs only, each topic subscribed by the probe (all '
+         'written: what a viewer of everything costs)',
+         f'{every_heard["rtf"]:.0f} / {state_heard["rtf"]:.0f}', '-', '-'],
         ['  per CPU second of the node: every output (two runs) / state outputs only',
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],
