@@ -3,7 +3,8 @@
 """
 Closed-loop benchmark: the installed plant and the Python ``slew_controller``, two processes.
 
-1 kHz integration, every output topic published, 50 Hz control: the plant in lockstep as fast
+1 kHz integration, every output topic published (this process subscribes to each: the plant
+writes no topic nobody subscribes to), 50 Hz control: the plant in lockstep as fast
 as the loop goes, against the same pair free-running as fast as possible (no lockstep), both
 measured from a third process with the DDS source timestamps of every message (when each
 process published it, free of this process's scheduling):
@@ -27,6 +28,8 @@ import subprocess
 import time
 
 from ament_index_python.packages import get_package_prefix
+from attitude_sim.nodes.messages import message_class
+from attitude_sim.nodes.plant_topics import published_topics
 from bench.common import print_table
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -75,6 +78,11 @@ class Probe:
         for topic, kind in [*SAMPLE_TOPICS.items(), ('torque', Vector3Stamped)]:
             self.node.create_subscription(kind, topic, self._keeper(topic), QOS)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 100)
+        # The plant's other topics too, so that it writes every one (none is, unheard).
+        for topic, type_name in published_topics().items():
+            if topic not in SAMPLE_TOPICS and topic != '/diagnostics':
+                self.node.create_subscription(message_class(type_name), topic, lambda _: None,
+                                              QOS)
         self.pause = self.node.create_client(SetBool, 'attitude_dynamics/pause')
 
     def _keeper(self, topic):
@@ -182,7 +190,7 @@ def main(argv=None):
                 title=f'Closed loop at {RATE_HZ:g} Hz control, 1 kHz integration, '
                       f'{options.seconds:g} s simulated')
     print_table(['part of a lockstep cycle (medians)', 'ms'], [
-        ['plant publishes one sample (6 topics)', f'{lock["publish_ms"]:.3f}'],
+        ['plant publishes one sample (/clock to its 6th topic)', f'{lock["publish_ms"]:.3f}'],
         ['controller turnaround (DDS + Python law)', f'{lock["controller_ms"]:.3f}'],
         ['plant turnaround (DDS + 20 steps)', f'{lock["plant_ms"]:.3f}'],
         ['whole cycle', f'{lock["cycle_p50_ms"]:.3f}']], title='Where a lockstep cycle goes')

@@ -10,9 +10,10 @@ from a separate process with rclpy:
   publishing: achieved real-time factor with every output (Odometry, Pose and the markers at
   their own 5 Hz included) and with only the state outputs (``outputs`` set to quaternion,
   euler, body_rates, imu, angular_momentum), side by side, against the pure simulator (the
-  same stepping with no ROS) as the baseline in the same run, the probe subscribed to the
-  quaternion and the body rates (the plant does not write a topic nobody subscribes to), and
-  both once more with the probe subscribed to every topic; the machine's load average is
+  same stepping with no ROS) as the baseline in the same run, the probe subscribed to every
+  topic (the plant writes no topic nobody subscribes to: every run with a target has each
+  written), and once more with the probe on the quaternion and the body rates only; the
+  machine's load average is
   printed with them; and the spacecraft of ``config/cubesat_adcs.yaml`` (four reaction wheels,
   gravity gradient, the magnetic field and magnetorquers: every one of its topics published)
   against its own pure simulator; and every output with all four sensors on at their
@@ -38,7 +39,7 @@ from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from attitude_sim.nodes.messages import message_class
 from attitude_sim.nodes.plant_parameters import build_config, check_combination, PLANT_PARAMETERS
-from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, PLANT_TOPICS, STATE_OUTPUTS
+from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, published_topics, STATE_OUTPUTS
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -118,10 +119,9 @@ class Probe:
                                       self._on_quaternion, QOS)
         self.torque = self.node.create_publisher(Vector3Stamped, 'torque', 10)
         if every_topic:
-            for row in PLANT_TOPICS:
-                if row.topic not in {'attitude/quaternion', 'attitude/body_rates', '/tf',
-                                     '/tf_static', '/diagnostics'}:
-                    self.node.create_subscription(message_class(row.type_name), row.topic,
+            for topic, type_name in published_topics().items():
+                if topic not in ('attitude/quaternion', 'attitude/body_rates'):
+                    self.node.create_subscription(message_class(type_name), topic,
                                                   lambda _: None, QOS)
 
     def _on_rates(self, message, info):
@@ -162,7 +162,7 @@ def outputs_argument(outputs):
 
 
 def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False, extra=(),
-                        every_topic=False):
+                        every_topic=True):
     if spacecraft:
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
                           common=['--params-file', spacecraft_file(), *SPACECRAFT])
@@ -194,7 +194,7 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
 
 def real_time(context, seconds):
     node = start_node('-p', 'real_time_factor:=1.0', '-p', 'initial_body_rates:=[0.0, 0.0, 0.0]')
-    probe = Probe(context)
+    probe = Probe(context, every_topic=True)
     toggles = []  # (send wall ns, new torque)
     state = {'next': 0.0, 'torque': 0.0}
     rng = np.random.default_rng(1)
@@ -278,9 +278,7 @@ def main(argv=None):
         every = as_fast_as_possible(context, args.fast_seconds)
         state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
         every_again = as_fast_as_possible(context, args.fast_seconds)
-        every_heard = as_fast_as_possible(context, args.fast_seconds, every_topic=True)
-        state_heard = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS,
-                                          every_topic=True)
+        every_unheard = as_fast_as_possible(context, args.fast_seconds, every_topic=False)
         load = max(load, os.getloadavg()[0])
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
@@ -294,17 +292,15 @@ def main(argv=None):
     print_table(['measure', 'value', 'target', 'verdict'], [
         ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
          '-', '-'],
-        ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output: real-time factor '
-         '(two runs, around the next; the probe subscribes to quaternion and body rates, the '
-         'others have no subscriber)', f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}',
-         f'>= {TARGETS["rtf"]:.0f}',
+        ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output, each topic '
+         'subscribed by the probe: real-time factor (two runs, around the next)',
+         f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}', f'>= {TARGETS["rtf"]:.0f}',
          verdict(min(every['rtf'], every_again['rtf']) >= TARGETS['rtf'])],
         ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
          f'{state["rtf"]:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
          verdict(state['rtf'] >= TARGETS['rtf_state'])],
-        ['  every output / the state outputs only, each topic subscribed by the probe (all '
-         'written: what a viewer of everything costs)',
-         f'{every_heard["rtf"]:.0f} / {state_heard["rtf"]:.0f}', '-', '-'],
+        ['  every output, the probe subscribed to quaternion and body rates only (the plant '
+         'writes no topic nobody subscribes to)', f'{every_unheard["rtf"]:.0f}', '-', '-'],
         ['  per CPU second of the node: every output (two runs) / state outputs only',
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],

@@ -12,6 +12,8 @@ import time
 
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
+from attitude_sim.nodes.messages import message_class
+from attitude_sim.nodes.plant_topics import published_topics
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import pytest
@@ -388,6 +390,11 @@ def test_a_factor_the_machine_cannot_keep_leaves_the_node_responsive_and_says_so
             probe = rclpy.create_node('probe', context=context)
             executor.add_node(probe)
             got = Collector(probe, {'/diagnostics': DiagnosticArray})
+            # Every topic subscribed, so that every one is written (none is, unheard).
+            for topic, type_name in published_topics().items():
+                if topic != '/diagnostics':
+                    probe.create_subscription(message_class(type_name), topic, lambda _: None,
+                                              RELIABLE)
             pause = probe.create_client(SetBool, '/attitude_dynamics/pause')
             parameters = AsyncParameterClient(probe, '/attitude_dynamics')
             spin_until(executor, lambda: pause.service_is_ready() and

@@ -269,21 +269,30 @@ def subscribe_to_outputs(probe, plant):
     return lambda: all(p.get_subscription_count() > 0 for p in publishers)
 
 
+SENSOR_FRAMES = {'gyro': 'gyro_a', 'star_tracker': 'tracker_a', 'magnetometer': 'mag_a',
+                 'sun': 'sun_a'}
+
+
+def full_plant_parameters(**changes):
+    """Return the overrides of the shipped CubeSat (every part and sensor), paused at t = 0."""
+    with open(CONFIG) as stream:
+        settings = yaml.safe_load(stream)['/**']['ros__parameters']
+    assert set(settings['sensors']) == set(SENSOR_FRAMES)
+    settings.update({f'{name}.frame_id': frame for name, frame in SENSOR_FRAMES.items()})
+    # The sun sensor without its field of view: at t = 0 the Sun is outside the 60 deg cone;
+    # the star tracker without its Sun exclusion: every sensor has an output at every instant.
+    settings.update({'real_time_factor': 5.0, 'start_paused': True,
+                     'sun.fov_half_angle_deg': 180.0,
+                     'star_tracker.sun_exclusion_half_angle_deg': 0.0}, **changes)
+    return [Parameter(name, value=value) for name, value in settings.items()]
+
+
 def test_every_per_sample_topic_of_a_full_plant_goes_out_packed_and_reads_back(monkeypatch):
     """The node's own writers (fills and changing lists), every part and sensor configured."""
     packed = record_packing(monkeypatch)
-    with open(CONFIG) as stream:
-        settings = yaml.safe_load(stream)['/**']['ros__parameters']
-    # The sun sensor without its field of view: at t = 0 the Sun is outside the 60 deg cone.
-    settings.update(real_time_factor=5.0, publish_clock=True, start_paused=True)
-    settings['sun.fov_half_angle_deg'] = 180.0
-    sensor_frames = {'gyro': 'gyro_a', 'star_tracker': 'tracker_a', 'magnetometer': 'mag_a',
-                     'sun': 'sun_a'}
-    assert set(settings['sensors']) == set(sensor_frames)
-    settings.update({f'{name}.frame_id': frame for name, frame in sensor_frames.items()})
     with ros_context() as (context, executor):
-        node = AttitudeNode(context=context, parameter_overrides=[
-            Parameter(name, value=value) for name, value in settings.items()])
+        node = AttitudeNode(context=context,
+                            parameter_overrides=full_plant_parameters(publish_clock=True))
         packed.clear()  # the start-up checks of the layouts: every topic, but not a sample
         executor.add_node(node)
         # Written only to a subscriber (plant_outputs): a probe listens to every topic, and

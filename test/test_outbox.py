@@ -3,12 +3,14 @@
 """An output nobody subscribes to is neither filled nor written; a subscriber gets it whole."""
 
 from attitude_sim.nodes.attitude_node import AttitudeNode
+from attitude_sim.nodes.outbox import Outbox
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 import rclpy
 from rclpy.parameter import Parameter
 from ros_harness import Collector, DEADLINE_S, RELIABLE, ros_context, spin_until, stamp_ns
-from test_cdr import packed_topic, record_packing
+from std_srvs.srv import SetBool
+from test_cdr import full_plant_parameters, packed_topic, record_packing
 from visualization_msgs.msg import Marker, MarkerArray
 
 PERIOD_NS = 10_000_000  # publish_rate 100 Hz
@@ -30,7 +32,7 @@ def test_only_the_topics_subscribed_are_built_and_each_subscriber_gets_every_sam
         packed.clear()  # the start-up checks of the layouts (cdr.check_layout)
 
         def simulated_ns():
-            return max((stamp_ns(m) for m in got.messages['/diagnostics']), default=-1)
+            return plant_time_ns(got)
 
         # Two simulated seconds with no subscriber but /diagnostics: nothing built.
         spin_until(executor, lambda: simulated_ns() >= 2_000_000_000, DEADLINE_S,
@@ -70,3 +72,81 @@ def test_only_the_topics_subscribed_are_built_and_each_subscriber_gets_every_sam
             spin_until(executor, lambda: simulated_ns() >= until_ns, DEADLINE_S,
                        f'{seconds} more simulated seconds')
         assert len(packed) == settled
+
+
+def plant_time_ns(got):
+    """Return the newest stamp of this plant's state status (/diagnostics is a shared topic)."""
+    return max((stamp_ns(m) for m in got.messages['/diagnostics']
+                if m.status[0].name == f'{NAMESPACE}/attitude_dynamics: attitude plant'),
+               default=-1)
+
+
+def test_each_topic_of_a_full_plant_is_written_exactly_while_it_has_a_subscriber(monkeypatch):
+    """Subscribed in sets by the bits of each topic's index: any two topics differ in one."""
+    written = set()
+    put = Outbox.put
+
+    def recording(outbox, publish, data):
+        written.add(getattr(publish, '__self__', None))  # the Publisher (None: a step answer)
+        put(outbox, publish, data)
+
+    monkeypatch.setattr(Outbox, 'put', recording)
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, namespace=NAMESPACE,
+                             parameter_overrides=full_plant_parameters(
+                                 start_paused=False, publish_clock=False))
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {'/diagnostics': DiagnosticArray})
+        executor.add_node(plant)
+        executor.add_node(probe)
+        publishers = sorted((p for p in plant.publishers if p.topic_name not in (
+            '/parameter_events', '/diagnostics', '/tf_static')), key=lambda p: p.topic_name)
+        assert len(publishers) >= 15  # the state, pose, markers, parts and sensor topics
+
+        def run_for(seconds):
+            until_ns = plant_time_ns(got) + int(seconds * 1e9)
+            spin_until(executor, lambda: plant_time_ns(got) >= until_ns, DEADLINE_S,
+                       f'{seconds} simulated s')
+
+        for bit in range((len(publishers) - 1).bit_length()):
+            chosen = [p for k, p in enumerate(publishers) if k >> bit & 1]
+            subscriptions = [probe.create_subscription(p.msg_type, p.topic_name,
+                                                       lambda _: None, RELIABLE)
+                             for p in chosen]
+            spin_until(executor, lambda: all(
+                (p.get_subscription_count() > 0) == (p in chosen) for p in publishers),
+                DEADLINE_S, f'the plant to see subscriber set {bit}')
+            run_for(1.0)  # a burst under way when the set changed may still use the last
+            written.clear()
+            run_for(1.0)  # every topic has an output within a second (markers 5 Hz, ...)
+            assert {p.topic_name for p in written if p in publishers} == \
+                {p.topic_name for p in chosen}, f'subscriber set {bit}'
+            for subscription in subscriptions:
+                probe.destroy_subscription(subscription)
+
+
+def test_a_burst_of_samples_is_written_in_order_with_each_samples_own_stamps():
+    """As fast as possible a burst holds many samples, written when it ends."""
+    with ros_context() as (context, executor):
+        plant = AttitudeNode(context=context, namespace=NAMESPACE, parameter_overrides=[
+            Parameter('real_time_factor', value=0.0), Parameter('publish_clock', value=True),
+            Parameter('start_paused', value=True)])
+        probe = rclpy.create_node('probe', context=context)
+        got = Collector(probe, {f'{NAMESPACE}/attitude/markers': MarkerArray,
+                                f'{NAMESPACE}/attitude/body_rates': Vector3Stamped})
+        pause = probe.create_client(SetBool, f'{NAMESPACE}/attitude_dynamics/pause')
+        executor.add_node(plant)
+        executor.add_node(probe)
+        spin_until(executor, lambda: pause.service_is_ready() and all(
+            p.get_subscription_count() > 0 for p in plant.publishers
+            if p.topic_name in got.messages), DEADLINE_S, 'the plant matched')
+        pause.call_async(SetBool.Request(data=False))
+        spin_until(executor, lambda: len(got.messages[f'{NAMESPACE}/attitude/markers']) >= 3,
+                   DEADLINE_S, 'three marker arrays')
+    arrays = got.messages[f'{NAMESPACE}/attitude/markers']
+    # The first array (a copy when queued: its stamp object is refilled by every sample) has
+    # the t = 0 sample's stamp, then one every 200 ms (markers_rate 5 Hz).
+    assert arrays[0].markers[0].action == Marker.DELETEALL
+    assert [stamp_ns(a.markers[-1]) for a in arrays[:3]] == [0, 200_000_000, 400_000_000]
+    stamps = [stamp_ns(m) for m in got.messages[f'{NAMESPACE}/attitude/body_rates']]
+    assert stamps and all(a < b for a, b in zip(stamps, stamps[1:]))  # in sample order

@@ -68,9 +68,9 @@ from std_srvs.srv import SetBool, Trigger
 MAX_WAKE_PERIOD_S = 0.01
 # A step integrated later than one wake period plus this after it fell due counts as late.
 LATE_MARGIN_NS = 2_000_000
-# Wall time of integration per timer callback, s. One executor cycle (~0.3 ms) costs about as
-# much as a sample: with 2 ms bursts it took ~12 % of the node's time as fast as possible, with
-# 4 ms ~6 %. The budget bounds how long torque commands and service calls wait then.
+# Wall time of integration and writing per timer callback, s. One executor cycle (~0.3 ms)
+# costs about as much as a sample: with 2 ms bursts it took ~12 % of the node's time as fast as
+# possible, with 4 ms ~6 %. The budget bounds how long torque commands and service calls wait.
 BURST_BUDGET_S = 0.004
 # Steps integrated between two looks at the clock within a burst.
 CHUNK_STEPS = 32
@@ -257,8 +257,10 @@ class AttitudeNode(Node):
 
     def _integrate(self):
         """Integrate for one burst, as far as pace and run control allow; publish the samples."""
-        self._integrate_burst()
-        self._outbox.flush()  # the burst's writes, and a halt's status
+        try:
+            self._integrate_burst()
+        finally:
+            self._outbox.flush()  # the burst's writes, a halt's status, the steps' answers
 
     def _integrate_burst(self):
         simulator, pacer, run = self._simulator, self._pacer, self._run
@@ -288,8 +290,9 @@ class AttitudeNode(Node):
             samples = simulator.advance(until_ns)
             for sample in samples:
                 self._publish(sample, wall_ns)
+            # The queued writes count: they are made when the burst ends.
             if (simulator.time_ns == before_ns and not samples) or \
-                    time.perf_counter() >= deadline:
+                    time.perf_counter() + self._outbox.pending_s() >= deadline:
                 break
             wall_ns = self._steady.now().nanoseconds
         pacer.account(self._steady.now().nanoseconds, start_ns, simulator.time_ns,
@@ -416,9 +419,9 @@ class AttitudeNode(Node):
         return response
 
     def _answer_steps(self, success, message):
-        """Answer the waiting ``~/step`` calls: ``(success, message)``."""
+        """Answer the waiting ``~/step`` calls: ``(success, message)``, after the writes queued."""
         for answer in self._step_answers:
-            answer.set_result((success, message))
+            self._outbox.put(answer.set_result, (success, message))
         self._step_answers.clear()
 
     # -- outputs ------------------------------------------------------------------------------

@@ -23,7 +23,7 @@ not change afterwards (the plant's frame ids, wheel names and markers do not).
 :func:`output_sender` checks a layout when it is made: it fills every changing field with a
 distinct value, deserialises the packed bytes with the middleware's own serialiser and compares
 the result with the message; on any difference (another middleware's encoding, a big-endian
-host, a field type not covered here) it publishes the message object as before.
+host, a field type not covered here) its sender queues a copy of the message object instead.
 """
 
 import copy

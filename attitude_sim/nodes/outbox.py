@@ -16,11 +16,18 @@ burst, as DDS would anyway. ``/tf_static`` and ``/diagnostics`` are always writt
 
 When. The writes of one callback (a burst of samples, a repeated sample, a status) are queued
 in order and sent when it ends (:meth:`Outbox.flush`): a write that wakes a subscriber in
-another process costs 30-100 µs when it comes alone, and a few µs in a run of writes (measured
-on the 2-core development machine, Fast DDS over shared memory). The order of the writes is
-kept; only their wall times move, by at most one burst. Commands are read between callbacks
-anyway, so no controller can answer a sample sooner than the end of the burst it is in.
+another process costs 30-100 µs when it comes alone, and about 10 µs in a run of writes
+(measured on the 2-core development machine, Fast DDS over shared memory). The order of the
+writes is kept, and what must follow a write (a ``~/step`` answer) is queued behind it; only
+their wall times move, to the end of the burst. The burst's budget counts the queued writes at
+their measured cost (:meth:`Outbox.pending_s`), so integration and writing stay within it.
 """
+
+
+import time
+
+# Weight of the newest flush in the smoothed cost per write.
+WEIGHT = 0.2
 
 
 class Listened:
@@ -43,6 +50,7 @@ class Outbox:
     def __init__(self):
         self._listened = []
         self._writes = []  # (publish, data) in the order made
+        self._write_s = 0.0  # wall s per write, smoothed over the flushes
 
     def track(self, publisher):
         """Return the :class:`Listened` of ``publisher``, refreshed by :meth:`refresh`."""
@@ -59,9 +67,17 @@ class Outbox:
         """Queue ``publish(data)``: ``data`` (bytes or a message) must not change until sent."""
         self._writes.append((publish, data))
 
+    def pending_s(self):
+        """Return the wall time the queued writes will take, s, at their measured cost."""
+        return len(self._writes) * self._write_s
+
     def flush(self):
-        """Make the queued writes, in order."""
-        writes = self._writes
+        """Make the queued writes, in order (each once, whatever a write raises)."""
+        writes, self._writes = self._writes, []
+        if not writes:
+            return
+        start = time.perf_counter()
         for publish, data in writes:
             publish(data)
-        writes.clear()
+        per_write = (time.perf_counter() - start) / len(writes)
+        self._write_s += WEIGHT * (per_write - self._write_s)
