@@ -29,7 +29,7 @@ import time
 
 from ament_index_python.packages import get_package_prefix
 from attitude_sim.nodes.messages import message_class
-from attitude_sim.nodes.plant_topics import published_topics
+from attitude_sim.nodes.plant_topics import published_topics, row_of
 from bench.common import print_table
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
@@ -78,9 +78,9 @@ class Probe:
         for topic, kind in [*SAMPLE_TOPICS.items(), ('torque', Vector3Stamped)]:
             self.node.create_subscription(kind, topic, self._keeper(topic), QOS)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, 100)
-        # The plant's other topics too, so that it writes every one (none is, unheard).
+        # The free body's other outputs too, so that it writes every one (none is, unheard).
         for topic, type_name in published_topics().items():
-            if topic not in SAMPLE_TOPICS and topic != '/diagnostics':
+            if topic not in SAMPLE_TOPICS and row_of(topic).output and topic != '/tf_static':
                 self.node.create_subscription(message_class(type_name), topic, lambda _: None,
                                               QOS)
         self.pause = self.node.create_client(SetBool, 'attitude_dynamics/pause')

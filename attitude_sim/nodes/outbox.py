@@ -28,6 +28,10 @@ import time
 
 # Weight of the newest flush in the smoothed cost per write.
 WEIGHT = 0.2
+# Queued writes that are made at once, without waiting for the callback's end: a longer run
+# gains little more per write, and a run of hundreds of writes overruns a slow subscriber's
+# shared-memory queue and loses samples a keep-last 10 writer no longer holds to send again.
+MAX_QUEUED = 64
 
 
 class Listened:
@@ -66,6 +70,8 @@ class Outbox:
     def put(self, publish, data):
         """Queue ``publish(data)``: ``data`` (bytes or a message) must not change until sent."""
         self._writes.append((publish, data))
+        if len(self._writes) >= MAX_QUEUED:
+            self.flush()
 
     def pending_s(self):
         """Return the wall time the queued writes will take, s, at their measured cost."""
