@@ -127,8 +127,13 @@ def run(context, seconds, lockstep):
                          all(s.get_publisher_count() > 0 for s in node.subscriptions), 30)
         time.sleep(1.0)  # the plant's and controller's sides of the matches
         probe.call(probe.pause.call_async(SetBool.Request(data=False)))
-        probe.spin_until(lambda: all(len(v) >= samples for k, v in probe.sent.items()
-                                     if k != 'torque'), 300)
+        if lockstep:  # every sample, or the bench has failed
+            probe.spin_until(lambda: all(len(v) >= samples for k, v in probe.sent.items()
+                                         if k != 'torque'), 300)
+        else:  # as fast as possible this process may miss samples: until the last one
+            last_ns = (samples - 1) * PERIOD_NS
+            probe.spin_until(lambda: last_ns in probe.sent['/clock'] and
+                             last_ns in probe.sent['attitude/body_rates'], 300)
         probe.spin_until(lambda: len(probe.sent['torque']) >= (samples if lockstep else 0), 30)
         time.sleep(0.5)
         probe.executor.spin_once(timeout_sec=0.01)
@@ -144,20 +149,23 @@ def run(context, seconds, lockstep):
 
 def measures(probe, samples, lockstep):
     sent = probe.sent
-    stamps = [k * PERIOD_NS for k in range(samples)]
+    # The samples this process received on every timed topic (in lockstep: all of them).
+    stamps = [k * PERIOD_NS for k in range(samples)
+              if all(k * PERIOD_NS in sent[t] for t in SAMPLE_TOPICS)]
     first = np.array([sent['/clock'][s] for s in stamps], dtype=float)
     last = np.array([max(sent[t][s] for t in SAMPLE_TOPICS) for s in stamps], dtype=float)
     rates = np.array([sent['attitude/body_rates'][s] for s in stamps], dtype=float)
     answered = [k for k, s in enumerate(stamps) if s in sent['torque']]
     torque = np.array([sent['torque'][stamps[k]] for k in answered], dtype=float)
     # An answer is late when the plant published the next sample before it was sent.
-    late = sum(1 for k, t in zip(answered, torque) if k + 1 < samples and t > first[k + 1])
-    cycle = np.diff(first)
+    late = sum(1 for k, t in zip(answered, torque) if k + 1 < len(stamps) and t > first[k + 1])
+    cycle = np.diff(first) / np.diff(stamps) * PERIOD_NS  # per sample period, over any gap
     wall_s = (first[-1] - first[0]) * 1e-9
     result = {
-        'cycles_per_s': (samples - 1) / wall_s, 'cycle_p50_ms': np.percentile(cycle, 50) * 1e-6,
+        'cycles_per_s': (stamps[-1] - stamps[0]) / PERIOD_NS / wall_s,
+        'cycle_p50_ms': np.percentile(cycle, 50) * 1e-6,
         'cycle_p99_ms': np.percentile(cycle, 99) * 1e-6, 'unanswered': samples - len(answered),
-        'late': late, 'samples': samples,
+        'late': late, 'samples': len(stamps),
         'timeouts': int(probe.pace[-1].get('lockstep_timeouts', 0)) if probe.pace else None,
         'wall_s': wall_s}
     if lockstep:
@@ -180,6 +188,7 @@ def main(argv=None):
         free = run(context, options.seconds, False)
     finally:
         rclpy.try_shutdown(context=context)
+    # samples: received here on every timed topic (free-running, this process may miss some).
     print_table(['mode', 'samples', 'cycles / s', 'cycle p50 / p99 ms', 'unanswered', 'late',
                  'timeouts', 'wall s'],
                 [[name, r['samples'], f'{r["cycles_per_s"]:.0f}',
