@@ -83,18 +83,27 @@ def table_publisher(node, row, qos=STATE_QOS):
     return create_output_publisher(node, message_class(row.type_name), row.topic, qos)
 
 
-def table_writer(node, row, message, changing, outbox, qos=STATE_QOS):
+def output_writer(node, publisher, message, changing, outbox):
     """
-    Return ``(send(message), listened)`` for a row's per-sample message.
+    Return ``(send(message), listened)`` for a publisher's per-sample message.
 
     ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it, into ``outbox``;
     ``listened`` is the publisher's :class:`~attitude_sim.nodes.outbox.Listened`: fill and
-    send only while ``listened.heard``. ``message`` is complete but for ``header.stamp`` and
-    the fields ``changing`` names: every other field is fixed from now on.
+    send only while ``listened.heard``.
     """
-    publisher = table_publisher(node, row, qos)
-    return (output_sender(publisher, message, ('header.stamp',) + tuple(changing), outbox,
-                          node.get_logger().info), outbox.track(publisher))
+    return (output_sender(publisher, message, changing, outbox, node.get_logger().info),
+            outbox.track(publisher))
+
+
+def table_writer(node, row, message, changing, outbox, qos=STATE_QOS):
+    """
+    Return :func:`output_writer`'s pair for a row's per-sample message, stamp included.
+
+    ``message`` is complete but for ``header.stamp`` and the fields ``changing`` names: every
+    other field is fixed from now on.
+    """
+    return output_writer(node, table_publisher(node, row, qos), message,
+                         ('header.stamp',) + tuple(changing), outbox)
 
 
 class SampleOutputs:
@@ -166,10 +175,9 @@ class SampleOutputs:
                 'attitude/odometry and attitude/pose carry the same pose')
         else:
             tf = TFMessage(transforms=[self._poses.transform])
-            publisher = table_publisher(node, row_of('/tf'), TF_QOS)
-            listened = outbox.track(publisher)
-            self._writers.append((tf, output_sender(publisher, tf, TF_CHANGING, outbox,
-                                                    node.get_logger().info), None, listened))
+            send, listened = output_writer(node, table_publisher(node, row_of('/tf'), TF_QOS),
+                                           tf, TF_CHANGING, outbox)
+            self._writers.append((tf, send, None, listened))
             self._pose_listened.append(listened)
             if mounts:
                 self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
@@ -183,19 +191,16 @@ class SampleOutputs:
             self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))
-            self._markers_listened = outbox.track(self._pub_markers)
-            self._send_markers = output_sender(self._pub_markers, self._markers.array,
-                                               MARKERS_CHANGING, outbox, node.get_logger().info)
+            self._send_markers, self._markers_listened = output_writer(
+                node, self._pub_markers, self._markers.array, MARKERS_CHANGING, outbox)
             self._marker_schedule = Decimator(values['markers_rate'])
 
         clock = row_of('/clock')
         self._clock = message_class(clock.type_name)()
         self._send_clock = None
         if values['publish_clock']:
-            publisher = table_publisher(node, clock, CLOCK_QOS)
-            self._clock_listened = outbox.track(publisher)
-            self._send_clock = output_sender(publisher, self._clock, ('clock',), outbox,
-                                             node.get_logger().info)
+            self._send_clock, self._clock_listened = output_writer(
+                node, table_publisher(node, clock, CLOCK_QOS), self._clock, ('clock',), outbox)
 
     def reset(self):
         """Start over at t = 0: the markers show the first sample after a reset again."""
