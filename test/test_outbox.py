@@ -31,11 +31,8 @@ def test_only_the_topics_subscribed_are_built_and_each_subscriber_gets_every_sam
         executor.add_node(probe)
         packed.clear()  # the start-up checks of the layouts (cdr.check_layout)
 
-        def simulated_ns():
-            return plant_time_ns(got)
-
         # Two simulated seconds with no subscriber but /diagnostics: nothing built.
-        spin_until(executor, lambda: simulated_ns() >= 2_000_000_000, DEADLINE_S,
+        spin_until(executor, lambda: plant_time_ns(got) >= 2_000_000_000, DEADLINE_S,
                    'two simulated seconds')
         assert packed == []
 
@@ -68,8 +65,8 @@ def test_only_the_topics_subscribed_are_built_and_each_subscriber_gets_every_sam
                    DEADLINE_S, 'the plant to see the subscribers leave')
         for seconds in (1, 3):  # the first: bursts under way when they left may still write
             settled = len(packed)
-            until_ns = simulated_ns() + seconds * 1_000_000_000
-            spin_until(executor, lambda: simulated_ns() >= until_ns, DEADLINE_S,
+            until_ns = plant_time_ns(got) + seconds * 1_000_000_000
+            spin_until(executor, lambda: plant_time_ns(got) >= until_ns, DEADLINE_S,
                        f'{seconds} more simulated seconds')
         assert len(packed) == settled
 
