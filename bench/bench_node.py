@@ -20,6 +20,10 @@ from a separate process with rclpy:
   typical rates (gyro 100 Hz, star tracker 4 Hz, magnetometer and sun sensor 10 Hz, with noise;
   a 500 km orbit and the field, which the magnetometer needs), side by side with the same plant
   without the sensors;
+* the ceiling of those runs: the pure simulator's time per simulated second plus that of the
+  same runs' writes alone (:mod:`bench.write_floor`: the same topics, types and QoS written as
+  bytes made once, to the same probe, by a process that does nothing else); a target above its
+  ceiling cannot be met by any filling of the messages on this machine at that moment;
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
   wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
@@ -30,8 +34,10 @@ Run: ``make bench`` or ``source env.sh && python -m bench.bench_node [--drift-se
 """
 
 import argparse
+import json
 import os
 import subprocess
+import sys
 import time
 
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
@@ -39,7 +45,8 @@ from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from attitude_sim.nodes.messages import message_class
 from attitude_sim.nodes.plant_parameters import build_config, check_combination, PLANT_PARAMETERS
-from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, published_topics, STATE_OUTPUTS
+from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, published_topics, STATE_OUTPUTS,
+                                             TF_AVAILABLE, topic_of)
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -83,12 +90,22 @@ def spacecraft_config():
     """Return the simulator configuration the node builds from the spacecraft run's values."""
     import yaml
     with open(spacecraft_file()) as stream:
-        given = yaml.safe_load(stream)['/**']['ros__parameters']
-    given.update(integration_step=0.001, publish_rate=100.0, integrator='rk4')
+        return plant_config(yaml.safe_load(stream)['/**']['ros__parameters'])
+
+
+def plant_config(given):
+    """Return the simulator configuration the node builds from ``given`` at the bench's rates."""
+    given = dict(given, integration_step=0.001, publish_rate=100.0, integrator='rk4')
     values = {spec.name: spec.validate(given.get(spec.name, spec.default))
               for spec in PLANT_PARAMETERS}
     check_combination(values)
     return build_config(values)[0]
+
+
+def in_orbit_config():
+    """Return the configuration of the in-orbit runs (no sensors: they are not the simulator)."""
+    return plant_config({'inertia': INERTIA, 'initial_body_rates': [0.3, 0.02, -0.2],
+                         'orbit_altitude': 500000.0, 'magnetic_field': True})
 
 
 def cpu_seconds(pid):
@@ -192,6 +209,59 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
             'samples': len(stamps)}
 
 
+def floor_topics(outputs, in_orbit=False, sensors=False):
+    """
+    Return ``{topic: every}``: what a run writes, each topic every ``every``-th 100 Hz sample.
+
+    As the runs configure the plant: the markers at 5 Hz, ``/diagnostics`` at 1 Hz, in orbit
+    the orbit, LVLH and field topics, the sensors at the rates of :data:`SENSORS` (their
+    defaults: gyro 100 Hz, tracker 4 Hz, magnetometer and sun 10 Hz).
+    """
+    topics = {topic_of(output).topic: 1 for output in outputs
+              if output != 'markers' and (output != 'tf' or TF_AVAILABLE)}
+    if 'markers' in outputs:
+        topics['attitude/markers'] = 20
+    topics.update({'/clock': 1, '/diagnostics': 100})
+    if in_orbit:
+        topics.update(dict.fromkeys(
+            ('orbit/position', 'orbit/velocity', 'attitude/lvlh_quaternion',
+             'environment/magnetic_field'), 1))
+    if sensors:
+        topics.update({'sensors/gyro': 1, 'sensors/star_tracker': 25,
+                       'sensors/magnetometer': 10, 'sensors/sun': 10})
+    return topics
+
+
+def write_floor(context, topics, samples=10000):
+    """
+    Return wall s per sample of ``topics``' writes alone (:mod:`bench.write_floor`).
+
+    To the same probe as the plant's runs, every topic subscribed: the writes go to another
+    process, as the plant's do.
+    """
+    probe = Probe(context, every_topic=True)
+    floor = subprocess.Popen(
+        [sys.executable, '-m', 'bench.write_floor', '--samples', str(samples),
+         *(f'{topic}={every}' for topic, every in topics.items())],
+        stdout=subprocess.PIPE, text=True, cwd=os.path.dirname(os.path.dirname(__file__)))
+    try:
+        while floor.poll() is None:
+            probe.spin(0.1)
+        output = floor.stdout.read()
+        if floor.returncode:
+            raise RuntimeError(f'bench.write_floor failed ({floor.returncode})')
+    finally:
+        if floor.poll() is None:
+            floor.kill()
+        probe.node.destroy_node()
+    return json.loads(output.strip().splitlines()[-1])['wall_s_per_sample']
+
+
+def ceiling(pure_rtf, floor_s_per_sample):
+    """Return the real-time factor of the integration and the writes alone (100 Hz samples)."""
+    return 1.0 / (1.0 / pure_rtf + 100 * floor_s_per_sample)
+
+
 def real_time(context, seconds):
     node = start_node('-p', 'real_time_factor:=1.0', '-p', 'initial_body_rates:=[0.0, 0.0, 0.0]')
     probe = Probe(context, every_topic=True)
@@ -280,18 +350,24 @@ def main(argv=None):
         every_again = as_fast_as_possible(context, args.fast_seconds)
         every_unheard = as_fast_as_possible(context, args.fast_seconds, every_topic=False)
         load = max(load, os.getloadavg()[0])
+        floor_every = write_floor(context, floor_topics(OUTPUT_NAMES))
+        floor_state = write_floor(context, floor_topics(STATE_OUTPUTS))
+        baseline_again = pure_simulator_rtf()
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
         in_orbit = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT)
         sensors = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT + SENSORS)
         sensors_state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS,
                                             extra=IN_ORBIT + SENSORS)
+        orbit_baseline = pure_simulator_rtf(config=in_orbit_config())
+        floor_sensors = write_floor(context, floor_topics(OUTPUT_NAMES, True, True))
         rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
+    pure = max(baseline, baseline_again)  # the higher ceiling: the one in the target's favour
     print_table(['measure', 'value', 'target', 'verdict'], [
-        ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
-         '-', '-'],
+        ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor (before, after the '
+         'runs)', f'{baseline:.0f}, {baseline_again:.0f}', '-', '-'],
         ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output, each topic '
          'subscribed by the probe: real-time factor (two runs, around the next)',
          f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}', f'>= {TARGETS["rtf"]:.0f}',
@@ -305,6 +381,12 @@ def main(argv=None):
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],
         ['  load average (1 min) of the machine during these runs', f'{load:.2f}', '-', '-'],
+        ['  the writes alone (bench.write_floor: the same topics and QoS, bytes made once, '
+         'nothing else; to the same probe), us per sample: every output / state outputs',
+         f'{floor_every * 1e6:.0f} / {floor_state * 1e6:.0f}', '-', '-'],
+        ['  ceiling: the pure simulator (faster of its two runs) plus those writes alone, '
+         'real-time factor: every output / state outputs',
+         f'{ceiling(pure, floor_every):.0f} / {ceiling(pure, floor_state):.0f}', '-', '-'],
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
         ['  samples received by the Python probe / gaps in them (every output, first run)',
          f'{every["samples"]} / {every["gaps"]}', '-', '-'],
@@ -321,6 +403,11 @@ def main(argv=None):
         ['  the same, state outputs only (the orbit, LVLH and field topics still published)',
          f'{sensors_state["rtf"]:.0f}', f'>= {TARGETS["sensors_rtf"]:.0f}',
          verdict(sensors_state['rtf'] >= TARGETS['sensors_rtf'])],
+        ['  pure simulator in orbit with the field (no sensors), 1 kHz rk4, no ROS',
+         f'{orbit_baseline:.0f}', '-', '-'],
+        ['  the writes alone, every output and the four sensors, us per sample / ceiling with '
+         'that pure simulator (the sensors\' own cost left out: an upper bound)',
+         f'{floor_sensors * 1e6:.0f} / {ceiling(orbit_baseline, floor_sensors):.0f}', '-', '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',
