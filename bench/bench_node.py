@@ -406,7 +406,7 @@ def main(argv=None):
         ['  pure simulator in orbit with the field (no sensors), 1 kHz rk4, no ROS',
          f'{orbit_baseline:.0f}', '-', '-'],
         ['  the writes alone, every output and the four sensors, us per sample / ceiling with '
-         'that pure simulator (the sensors\' own cost left out: an upper bound)',
+         "that pure simulator (the sensors' own cost left out: an upper bound)",
          f'{floor_sensors * 1e6:.0f} / {ceiling(orbit_baseline, floor_sensors):.0f}', '-', '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
