@@ -213,9 +213,12 @@ def floor_topics(outputs, in_orbit=False, sensors=False):
     """
     Return ``{topic: every}``: what a run writes, each topic every ``every``-th 100 Hz sample.
 
-    As the runs configure the plant: the markers at 5 Hz, ``/diagnostics`` at 1 Hz, in orbit
-    the orbit, LVLH and field topics, the sensors at the rates of :data:`SENSORS` (their
-    defaults: gyro 100 Hz, tracker 4 Hz, magnetometer and sun 10 Hz).
+    As the runs configure the plant: the markers at 5 Hz, ``/diagnostics`` at 1 Hz (the least:
+    a status change adds one), in orbit the orbit, LVLH and field topics, the sensors at the
+    rates of :data:`SENSORS` (their defaults: gyro 100 Hz, tracker 4 Hz, magnetometer 10 Hz)
+    but for the sun sensor, which in these runs never has the Sun in its field of view and
+    writes nothing (counted: every topic subscribed, in real time). Never more than the plant
+    writes, so that the ceiling stays an upper bound.
     """
     topics = {topic_of(output).topic: 1 for output in outputs
               if output != 'markers' and (output != 'tf' or TF_AVAILABLE)}
@@ -228,7 +231,7 @@ def floor_topics(outputs, in_orbit=False, sensors=False):
              'environment/magnetic_field'), 1))
     if sensors:
         topics.update({'sensors/gyro': 1, 'sensors/star_tracker': 25,
-                       'sensors/magnetometer': 10, 'sensors/sun': 10})
+                       'sensors/magnetometer': 10})
     return topics
 
 
