@@ -20,9 +20,10 @@ from a separate process with rclpy:
   typical rates (gyro 100 Hz, star tracker 4 Hz, magnetometer and sun sensor 10 Hz, with noise;
   a 500 km orbit and the field, which the magnetometer needs), side by side with the same plant
   without the sensors;
-* the ceiling of those runs: the pure simulator's time per simulated second plus that of the
-  same runs' writes alone (:mod:`bench.write_floor`: the same topics, types and QoS written as
-  bytes made once, to the same probe, by a process that does nothing else); a target above its
+* the ceiling of each run with a target: the time per simulated second of the same plant's
+  pure simulator, measured just before the run, plus that of the run's writes alone, measured
+  just after it (:mod:`bench.write_floor`: the same topics, types and QoS written as bytes made
+  once, to the same probe, by a process that does nothing else); a target above its run's
   ceiling cannot be met by any filling of the messages on this machine at that moment;
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
@@ -260,6 +261,21 @@ def write_floor(context, topics, samples=10000):
     return json.loads(output.strip().splitlines()[-1])['wall_s_per_sample']
 
 
+def with_ceiling(context, seconds, outputs, sensors=False):
+    """
+    Return :func:`as_fast_as_possible`'s figures with the run's ``ceiling`` and ``floor``.
+
+    The ceiling: the pure simulator of the same plant just before the run and the same writes
+    alone just after it (the machine's speed drifts within minutes).
+    """
+    pure = pure_simulator_rtf(config=in_orbit_config() if sensors else None)
+    result = as_fast_as_possible(context, seconds, outputs,
+                                 extra=IN_ORBIT + SENSORS if sensors else ())
+    result['floor'] = write_floor(context, floor_topics(outputs, sensors, sensors))
+    result['ceiling'] = ceiling(pure, result['floor'])
+    return result
+
+
 def ceiling(pure_rtf, floor_s_per_sample):
     """Return the real-time factor of the integration and the writes alone (100 Hz samples)."""
     return 1.0 / (1.0 / pure_rtf + 100 * floor_s_per_sample)
@@ -348,48 +364,43 @@ def main(argv=None):
         baseline = pure_simulator_rtf()
         # Alternated, so that a change of the machine's load hits both alike.
         load = os.getloadavg()[0]
-        every = as_fast_as_possible(context, args.fast_seconds)
-        state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS)
-        every_again = as_fast_as_possible(context, args.fast_seconds)
+        every = with_ceiling(context, args.fast_seconds, OUTPUT_NAMES)
+        state = with_ceiling(context, args.fast_seconds, STATE_OUTPUTS)
+        every_again = with_ceiling(context, args.fast_seconds, OUTPUT_NAMES)
         every_unheard = as_fast_as_possible(context, args.fast_seconds, every_topic=False)
         load = max(load, os.getloadavg()[0])
-        floor_every = write_floor(context, floor_topics(OUTPUT_NAMES))
-        floor_state = write_floor(context, floor_topics(STATE_OUTPUTS))
-        baseline_again = pure_simulator_rtf()
         spacecraft_baseline = pure_simulator_rtf(config=spacecraft_config())
         spacecraft = as_fast_as_possible(context, args.fast_seconds, spacecraft=True)
         in_orbit = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT)
-        sensors = as_fast_as_possible(context, args.fast_seconds, extra=IN_ORBIT + SENSORS)
+        sensors = with_ceiling(context, args.fast_seconds, OUTPUT_NAMES, sensors=True)
         sensors_state = as_fast_as_possible(context, args.fast_seconds, STATE_OUTPUTS,
                                             extra=IN_ORBIT + SENSORS)
-        orbit_baseline = pure_simulator_rtf(config=in_orbit_config())
-        floor_sensors = write_floor(context, floor_topics(OUTPUT_NAMES, True, True))
         rt = real_time(context, run_seconds)
     finally:
         rclpy.try_shutdown(context=context)
-    pure = max(baseline, baseline_again)  # the higher ceiling: the one in the target's favour
     print_table(['measure', 'value', 'target', 'verdict'], [
-        ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor (before, after the '
-         'runs)', f'{baseline:.0f}, {baseline_again:.0f}', '-', '-'],
+        ['pure simulator, 1 kHz rk4, no ROS (baseline): real-time factor', f'{baseline:.0f}',
+         '-', '-'],
         ['attitude_node as fast as possible, 1 kHz / 100 Hz, every output, each topic '
          'subscribed by the probe: real-time factor (two runs, around the next)',
          f'{every["rtf"]:.0f}, {every_again["rtf"]:.0f}', f'>= {TARGETS["rtf"]:.0f}',
          verdict(min(every['rtf'], every_again['rtf']) >= TARGETS['rtf'])],
+        ['  the ceiling of each run: its pure simulator (just before) with its writes alone '
+         '(just after)', f'{every["ceiling"]:.0f}, {every_again["ceiling"]:.0f}', '-', '-'],
         ['  the same with the state outputs only (outputs: ' + ', '.join(STATE_OUTPUTS) + ')',
          f'{state["rtf"]:.0f}', f'>= {TARGETS["rtf_state"]:.0f}',
          verdict(state['rtf'] >= TARGETS['rtf_state'])],
+        ['  the ceiling of that run', f'{state["ceiling"]:.0f}', '-', '-'],
+        ['  the writes alone (bench.write_floor: the same topics and QoS, bytes made once, '
+         'nothing else; to the same probe), us per sample: every output (two runs) / state '
+         'outputs', f'{every["floor"] * 1e6:.0f}, {every_again["floor"] * 1e6:.0f} / '
+         f'{state["floor"] * 1e6:.0f}', '-', '-'],
         ['  every output, the probe subscribed to quaternion and body rates only (the plant '
          'writes no topic nobody subscribes to)', f'{every_unheard["rtf"]:.0f}', '-', '-'],
         ['  per CPU second of the node: every output (two runs) / state outputs only',
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],
         ['  load average (1 min) of the machine during these runs', f'{load:.2f}', '-', '-'],
-        ['  the writes alone (bench.write_floor: the same topics and QoS, bytes made once, '
-         'nothing else; to the same probe), us per sample: every output / state outputs',
-         f'{floor_every * 1e6:.0f} / {floor_state * 1e6:.0f}', '-', '-'],
-        ['  ceiling: the pure simulator (faster of its two runs) plus those writes alone, '
-         'real-time factor: every output / state outputs',
-         f'{ceiling(pure, floor_every):.0f} / {ceiling(pure, floor_state):.0f}', '-', '-'],
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
         ['  samples received by the Python probe / gaps in them (every output, first run)',
          f'{every["samples"]} / {every["gaps"]}', '-', '-'],
@@ -406,11 +417,9 @@ def main(argv=None):
         ['  the same, state outputs only (the orbit, LVLH and field topics still published)',
          f'{sensors_state["rtf"]:.0f}', f'>= {TARGETS["sensors_rtf"]:.0f}',
          verdict(sensors_state['rtf'] >= TARGETS['sensors_rtf'])],
-        ['  pure simulator in orbit with the field (no sensors), 1 kHz rk4, no ROS',
-         f'{orbit_baseline:.0f}', '-', '-'],
-        ['  the writes alone, every output and the four sensors, us per sample / ceiling with '
-         "that pure simulator (the sensors' own cost left out: an upper bound)",
-         f'{floor_sensors * 1e6:.0f} / {ceiling(orbit_baseline, floor_sensors):.0f}', '-', '-'],
+        ['  the ceiling of the run with the sensors (its pure simulator in orbit, without the '
+         'sensors: an upper bound) / its writes alone, us per sample',
+         f'{sensors["ceiling"]:.0f} / {sensors["floor"] * 1e6:.0f}', '-', '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',
