@@ -56,6 +56,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 INERTIA = [4.0, 7.0, 9.0]
+INITIAL_RATES = [0.3, 0.02, -0.2]  # rad/s: every run as fast as possible
 COMMON = ['-p', 'inertia:=[4.0, 7.0, 9.0]', '-p', 'integration_step:=0.001',
           '-p', 'publish_rate:=100.0', '-p', 'integrator:=rk4']
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
@@ -66,7 +67,9 @@ TARGETS = {'rtf': 45.0, 'rtf_state': 50.0, 'cpu': 15.0, 'jitter_ms': 2.0,
 SPACECRAFT = ['-p', 'integration_step:=0.001', '-p', 'publish_rate:=100.0',
               '-p', 'integrator:=rk4']
 # The sensor runs: a free body in orbit with the field, then the same with the four sensors.
-IN_ORBIT = ['-p', 'orbit_altitude:=500000.0', '-p', 'magnetic_field:=true']
+ORBIT_VALUES = {'orbit_altitude': 500000.0, 'magnetic_field': True}
+IN_ORBIT = [word for name, value in ORBIT_VALUES.items()
+            for word in ('-p', f'{name}:={json.dumps(value)}')]
 SENSORS = ['-p', 'sensors:=[gyro, star_tracker, magnetometer, sun]',
            '-p', 'gyro.angle_random_walk:=1e-4', '-p', 'gyro.rate_random_walk:=1e-6',
            '-p', 'star_tracker.cross_boresight_noise_arcsec:=5.0',
@@ -105,8 +108,8 @@ def plant_config(given):
 
 def in_orbit_config():
     """Return the configuration of the in-orbit runs (no sensors: they are not the simulator)."""
-    return plant_config({'inertia': INERTIA, 'initial_body_rates': [0.3, 0.02, -0.2],
-                         'orbit_altitude': 500000.0, 'magnetic_field': True})
+    return plant_config({'inertia': INERTIA, 'initial_body_rates': INITIAL_RATES,
+                         **ORBIT_VALUES})
 
 
 def cpu_seconds(pid):
@@ -167,7 +170,7 @@ class Probe:
 def pure_simulator_rtf(seconds=2.0, config=None):
     simulator = AttitudeSimulator(config or SimulatorConfig(
         inertia=Inertia.from_values(INERTIA), initial_quaternion=(0, 0, 0, 1),
-        initial_body_rates=(0.3, 0.02, -0.2), integration_step_ns=1_000_000, integrator='rk4',
+        initial_body_rates=INITIAL_RATES, integration_step_ns=1_000_000, integrator='rk4',
         publish_rate=100.0))
     start = time.perf_counter()
     simulator.advance(int(seconds * 1e9))
@@ -186,7 +189,7 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
                           common=['--params-file', spacecraft_file(), *SPACECRAFT])
     else:
         node = start_node('-p', 'real_time_factor:=0.0', '-p', 'publish_clock:=true',
-                          '-p', 'initial_body_rates:=[0.3, 0.02, -0.2]',
+                          '-p', f'initial_body_rates:={INITIAL_RATES}',
                           *outputs_argument(outputs), *extra)
     probe = Probe(context, every_topic)
     try:
@@ -210,27 +213,26 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
             'samples': len(stamps)}
 
 
-def floor_topics(outputs, in_orbit=False, sensors=False):
+def floor_topics(outputs, sensors=False):
     """
     Return ``{topic: every}``: what a run writes, each topic every ``every``-th 100 Hz sample.
 
     As the runs configure the plant: the markers at 5 Hz, ``/diagnostics`` at 1 Hz (the least:
-    a status change adds one), in orbit the orbit, LVLH and field topics, the sensors at the
-    rates of :data:`SENSORS` (their defaults: gyro 100 Hz, tracker 4 Hz, magnetometer 10 Hz)
-    but for the sun sensor, which in these runs never has the Sun in its field of view and
-    writes nothing (counted: every topic subscribed, in real time). Never more than the plant
-    writes, so that the ceiling stays an upper bound.
+    a status change adds one); with ``sensors``, in orbit: the orbit, LVLH and field topics and
+    the sensors at the rates of :data:`SENSORS` (their defaults: gyro 100 Hz, tracker 4 Hz,
+    magnetometer 10 Hz) but for the sun sensor, which in these runs never has the Sun in its
+    field of view and writes nothing (counted: every topic subscribed, in real time). Never
+    more than the plant writes, so that the ceiling stays an upper bound.
     """
     topics = {topic_of(output).topic: 1 for output in outputs
               if output != 'markers' and (output != 'tf' or TF_AVAILABLE)}
     if 'markers' in outputs:
         topics['attitude/markers'] = 20
     topics.update({'/clock': 1, '/diagnostics': 100})
-    if in_orbit:
+    if sensors:
         topics.update(dict.fromkeys(
             ('orbit/position', 'orbit/velocity', 'attitude/lvlh_quaternion',
              'environment/magnetic_field'), 1))
-    if sensors:
         topics.update({'sensors/gyro': 1, 'sensors/star_tracker': 25,
                        'sensors/magnetometer': 10})
     return topics
@@ -271,7 +273,7 @@ def with_ceiling(context, seconds, outputs, sensors=False):
     pure = pure_simulator_rtf(config=in_orbit_config() if sensors else None)
     result = as_fast_as_possible(context, seconds, outputs,
                                  extra=IN_ORBIT + SENSORS if sensors else ())
-    result['floor'] = write_floor(context, floor_topics(outputs, sensors, sensors))
+    result['floor'] = write_floor(context, floor_topics(outputs, sensors))
     result['ceiling'] = ceiling(pure, result['floor'])
     return result
 

@@ -10,7 +10,7 @@ publishers for the topics given (names, types and QoS from the plant's own table
 then writes ``N`` samples as the plant would: each topic's bytes every ``EVERY``-th sample,
 queued and made through the plant's :class:`~attitude_sim.nodes.outbox.Outbox`. No
 integration, no filling, no packing: the bytes of each message are made once, from a message as
-constructed (frames set; empty sequences, so a marker array of no markers: a lower bound on
+constructed (frame ids set; empty sequences, so a marker array of no markers: a lower bound on
 the size). Prints one JSON line: CPU and wall seconds per sample.
 """
 
@@ -24,8 +24,6 @@ from attitude_sim.nodes.plant_outputs import CLOCK_QOS, STATE_QOS, table_publish
 from attitude_sim.nodes.plant_topics import row_of
 import rclpy
 from rclpy.serialization import serialize_message
-
-FRAMES = {'inertial': 'inertial', 'body': 'body', 'lvlh': 'lvlh', 'sensor': 'sensor', '': ''}
 
 
 def topic_argument(text):
@@ -46,7 +44,7 @@ def main(argv=None):
         row = row_of(topic)
         message = message_class(row.type_name)()
         if hasattr(message, 'header'):
-            message.header.frame_id = FRAMES[row.frame]
+            message.header.frame_id = row.frame  # the kind's name, about a default id's length
         publisher = table_publisher(node, row, CLOCK_QOS if topic == '/clock' else STATE_QOS)
         writes.append((every, publisher, serialize_message(message)))
     deadline = time.monotonic() + 30.0
