@@ -46,8 +46,8 @@ from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.simulator import AttitudeSimulator, SimulatorConfig
 from attitude_sim.nodes.messages import message_class
 from attitude_sim.nodes.plant_parameters import build_config, check_combination, PLANT_PARAMETERS
-from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, published_topics, STATE_OUTPUTS,
-                                             TF_AVAILABLE, topic_of)
+from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PART_TOPICS, published_topics,
+                                             STATE_OUTPUTS, TF_AVAILABLE, topic_of)
 from bench.common import print_table
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
@@ -224,15 +224,11 @@ def floor_topics(outputs, sensors=False):
     field of view and writes nothing (counted: every topic subscribed, in real time). Never
     more than the plant writes, so that the ceiling stays an upper bound.
     """
-    topics = {topic_of(output).topic: 1 for output in outputs
-              if output != 'markers' and (output != 'tf' or TF_AVAILABLE)}
-    if 'markers' in outputs:
-        topics['attitude/markers'] = 20
+    topics = {topic_of(output).topic: 20 if output == 'markers' else 1 for output in outputs
+              if output != 'tf' or TF_AVAILABLE}
     topics.update({'/clock': 1, '/diagnostics': 100})
-    if sensors:
-        topics.update(dict.fromkeys(
-            ('orbit/position', 'orbit/velocity', 'attitude/lvlh_quaternion',
-             'environment/magnetic_field'), 1))
+    if sensors:  # every part's topic but the wheels'
+        topics.update((topic, 1) for topic in PART_TOPICS if topic != 'wheels/state')
         topics.update({'sensors/gyro': 1, 'sensors/star_tracker': 25,
                        'sensors/magnetometer': 10})
     return topics

@@ -11,7 +11,7 @@ then writes ``N`` samples as the plant would: each topic's bytes every ``EVERY``
 queued and made through the plant's :class:`~attitude_sim.nodes.outbox.Outbox`. No
 integration, no filling, no packing: the bytes of each message are made once, from a message as
 constructed (frame ids set; empty sequences, so a marker array of no markers: a lower bound on
-the size). Prints one JSON line: CPU and wall seconds per sample.
+the size). Prints one JSON line: the wall seconds per sample.
 """
 
 import argparse
@@ -39,7 +39,7 @@ def main(argv=None):
     rclpy.init()
     node = rclpy.create_node('write_floor')
     outbox = Outbox()
-    writes = []  # (every, publish, bytes)
+    writes = []  # (every, publisher, bytes)
     for topic, every in args.topics:
         row = row_of(topic)
         message = message_class(row.type_name)()
@@ -53,15 +53,14 @@ def main(argv=None):
             raise SystemExit('write_floor: no subscriber on every topic within 30 s')
         time.sleep(0.05)
     time.sleep(0.5)  # the probe's readers matched too, not only this side's count
-    cpu, wall = time.process_time(), time.perf_counter()
+    start = time.perf_counter()
     for sample in range(args.samples):
         for every, publisher, data in writes:
             if sample % every == 0:
                 outbox.put(publisher.publish, data)
     outbox.flush()
-    cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
-    print(json.dumps({'cpu_s_per_sample': cpu / args.samples,
-                      'wall_s_per_sample': wall / args.samples}), flush=True)
+    wall_s = time.perf_counter() - start
+    print(json.dumps({'wall_s_per_sample': wall_s / args.samples}), flush=True)
     node.destroy_node()
     rclpy.shutdown()
 
