@@ -13,7 +13,7 @@ from geometry_msgs.msg import Vector3Stamped
 import pytest
 import rclpy
 from ros_harness import (assert_clean_exit, DEADLINE_S, ROOT, ros_context, run_installed_loop,
-                         spin_until, start_executable, stop)
+                         spin_until, stamp_ns, start_executable, stop)
 
 CONFIG = ROOT / 'install' / 'attitude_sim' / 'share' / 'attitude_sim' / 'config' / \
     'cubesat_adcs.yaml'
@@ -28,7 +28,7 @@ README_CONTROLLER = ['--params-file', str(CONFIG)]
 def test_the_readme_b_dot_example_slows_the_tumble():
     # 150 s of the README's run at a 10 ms step (the README's 1 ms takes ten times the wall
     # time for the same figures); paused until the probe has matched.
-    samples, ns = 1501, '/bdot_example'
+    limit_ns, ns = 150_000_000_000, '/bdot_example'
     plant = start_executable('attitude_node', '-r', f'__ns:={ns}', *README_PLANT,
                              '-p', 'integration_step:=0.01', '-p', 'start_paused:=true',
                              '-p', 'sim_time_limit:=150.0', '-p', 'lockstep_timeout:=0.0')
@@ -38,7 +38,13 @@ def test_the_readme_b_dot_example_slows_the_tumble():
         (plant, controller), ns, {rates: Vector3Stamped, commands: Vector3Stamped},
         lambda probe: probe.count_subscribers(f'{ns}/environment/magnetic_field') >= 1 and
         probe.count_subscribers(commands) >= 2,
-        lambda got: got.count(rates) >= samples, f'{samples} samples')
+        # The last sample, not a count: the probe is not in the loop, and a reader that falls
+        # more than the outputs' keep-last 10 behind (a loaded machine) misses samples, so a
+        # count of all 1501 could never be reached.
+        lambda got: got.count(rates) and stamp_ns(got.messages[rates][-1]) >= limit_ns,
+        'the sample at sim_time_limit (150 s)')
+    first, last = got.messages[rates][0], got.messages[rates][-1]
+    assert (stamp_ns(first), stamp_ns(last)) == (0, limit_ns)
     speeds = [math.hypot(m.vector.x, m.vector.y, m.vector.z) for m in got.messages[rates]]
     assert speeds[0] == pytest.approx(math.hypot(0.1, -0.08, 0.12))
     assert speeds[-1] < 0.98 * speeds[0]
