@@ -25,6 +25,10 @@ from a separate process with rclpy:
   just after it (:mod:`bench.write_floor`: the same topics, types and QoS written as bytes made
   once, to the same probe, by a process that does nothing else); a target above its run's
   ceiling cannot be met by any filling of the messages on this machine at that moment;
+* and the ceiling from inside each of those runs: the node's own pace status says which share
+  of its wall time went into the simulator and into the middleware's writes; the factor
+  divided by their sum is what the node would reach if nothing else took any time (its writes
+  as they cost there, to a reader that keeps up better than the writes alone let it);
 * real time (``real_time_factor: 1``), 1 kHz / 100 Hz: CPU of the node process, publish-period
   jitter, torque-command-to-first-affected-sample latency, and drift of simulation time against
   wall time (``--drift-seconds``, 600 for the 10-minute figure). Publish times are the DDS
@@ -49,6 +53,7 @@ from attitude_sim.nodes.plant_parameters import build_config, check_combination,
 from attitude_sim.nodes.plant_topics import (OUTPUT_NAMES, PART_TOPICS, published_topics,
                                              STATE_OUTPUTS, TF_AVAILABLE, topic_of)
 from bench.common import print_table
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 import numpy as np
 import rclpy
@@ -135,15 +140,25 @@ class Probe:
         # the publish time is DDS's source timestamp, free of this process's scheduling.
         self.rates = []
         self.quaternions = 0
+        # (receive ns, wall share simulating, wall share writing) of the plant's pace statuses.
+        self.shares = []
         self.node.create_subscription(Vector3Stamped, 'attitude/body_rates', self._on_rates, QOS)
         self.node.create_subscription(QuaternionStamped, 'attitude/quaternion',
                                       self._on_quaternion, QOS)
         self.torque = self.node.create_publisher(Vector3Stamped, 'torque', 10)
         if every_topic:
             for topic, type_name in published_topics().items():
-                if topic not in ('attitude/quaternion', 'attitude/body_rates'):
+                if topic not in ('attitude/quaternion', 'attitude/body_rates', '/diagnostics'):
                     self.node.create_subscription(message_class(type_name), topic,
                                                   lambda _: None, QOS)
+            self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_status, QOS)
+
+    def _on_status(self, array):
+        for status in array.status:
+            if status.name.endswith(': pace and inputs'):
+                values = {pair.key: pair.value for pair in status.values}
+                self.shares.append((time.time_ns(), float(values['wall_share_simulating']),
+                                    float(values['wall_share_writing'])))
 
     def _on_rates(self, message, info):
         stamp = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
@@ -200,6 +215,9 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
         _, last_wall, last_stamp, _ = probe.rates[-1]
         last_cpu = cpu_seconds(node.pid)
         stamps = [s for _, _, s, _ in probe.rates]
+        # The statuses of whole seconds within the run (each covers the second before it).
+        shares = [(simulating, writing) for wall, simulating, writing in probe.shares
+                  if first_wall + 1e9 <= wall <= last_wall]
     finally:
         node.terminate()
         node.wait(10)
@@ -208,9 +226,14 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
     simulated_s = (last_stamp - first_stamp) * 1e-9
     # Per CPU second of the node: what it reaches with a core of its own (a loaded machine
     # takes the wall-clock figure down with it, much less this one).
-    return {'rtf': simulated_s / ((last_wall - first_wall) * 1e-9),
-            'rtf_cpu': simulated_s / max(last_cpu - first_cpu, 1e-9), 'gaps': gaps,
-            'samples': len(stamps)}
+    result = {'rtf': simulated_s / ((last_wall - first_wall) * 1e-9),
+              'rtf_cpu': simulated_s / max(last_cpu - first_cpu, 1e-9), 'gaps': gaps,
+              'samples': len(stamps)}
+    if every_topic:  # nan when the run held no whole second
+        result['simulating'], result['writing'] = np.mean(shares, axis=0) if shares else (
+            np.nan, np.nan)
+        result['inner_ceiling'] = result['rtf'] / (result['simulating'] + result['writing'])
+    return result
 
 
 def floor_topics(outputs, sensors=False):
@@ -344,6 +367,11 @@ def first_affected_latencies(toggles, walls, wx):
     return np.array(latencies)
 
 
+def shares_text(run):
+    """Return a run's wall-time shares simulating and writing as ``'34 / 45'`` (per cent)."""
+    return f'{100 * run["simulating"]:.0f} / {100 * run["writing"]:.0f}'
+
+
 def verdict(ok):
     return 'met' if ok else 'NOT met'
 
@@ -393,6 +421,13 @@ def main(argv=None):
          'nothing else; to the same probe), us per sample: every output (two runs) / state '
          'outputs', f'{every["floor"] * 1e6:.0f}, {every_again["floor"] * 1e6:.0f} / '
          f'{state["floor"] * 1e6:.0f}', '-', '-'],
+        ["  inside the node (its pace status, the run's whole seconds): wall time simulating "
+         '/ writing, %: every output (two runs); state outputs',
+         '; '.join(shares_text(run) for run in (every, every_again, state)), '-', '-'],
+        ['  the ceiling from inside: the factor if nothing but that simulating and writing took '
+         'time: every output (two runs) / state outputs',
+         f'{every["inner_ceiling"]:.0f}, {every_again["inner_ceiling"]:.0f} / '
+         f'{state["inner_ceiling"]:.0f}', '-', '-'],
         ['  every output, the probe subscribed to quaternion and body rates only (the plant '
          'writes no topic nobody subscribes to)', f'{every_unheard["rtf"]:.0f}', '-', '-'],
         ['  per CPU second of the node: every output (two runs) / state outputs only',
@@ -418,6 +453,8 @@ def main(argv=None):
         ['  the ceiling of the run with the sensors (its pure simulator in orbit, without the '
          'sensors: an upper bound) / its writes alone, us per sample',
          f'{sensors["ceiling"]:.0f} / {sensors["floor"] * 1e6:.0f}', '-', '-'],
+        ['  inside that run: wall time simulating / writing, % / the ceiling from inside',
+         f'{shares_text(sensors)} / {sensors["inner_ceiling"]:.0f}', '-', '-'],
         ['real time, 1 kHz / 100 Hz: node CPU, % of one core', f'{rt["cpu"]:.1f}',
          f'<= {TARGETS["cpu"]:.0f}', verdict(rt['cpu'] <= TARGETS['cpu'])],
         ['  publish period jitter p99 (DDS source timestamps), ms', f'{rt["jitter_p99"]:.2f}',

@@ -359,6 +359,7 @@ def test_a_free_body_publishes_and_reports_exactly_what_it_did_before():
                       'halted']
     old_pace_keys = ['simulation_time_s', 'paused', 'real_time_factor_requested',
                      'real_time_factor_achieved', 'steps_late', 'pace_dropped_s',
+                     'wall_share_simulating', 'wall_share_writing',  # for every plant
                      'torque_commands_rejected', 'torque_commands_stale']
     with ros_context() as (context, executor):
         plant = AttitudeNode(context=context, parameter_overrides=overrides({

@@ -226,6 +226,29 @@ def test_the_achieved_factor_falls_to_zero_while_paused():
     assert all(s.message == 'paused' and achieved(s) == 0.0 for s in pace()[zero:])
 
 
+def test_the_pace_status_says_how_much_wall_time_the_simulator_and_the_writes_take():
+    def shares():
+        return [(float(v['wall_share_simulating']), float(v['wall_share_writing']))
+                for v in map(status_values, statuses(got.messages['/diagnostics'],
+                                                     'pace and inputs'))]
+
+    with ros_context() as (context, executor):
+        # As fast as possible, the probe subscribed to the state topics: both take time.
+        node, probe, got = rig(context, executor, real_time_factor=0.0, publish_clock=True)
+        spin_until(executor, lambda: any(s > 0.0 and w > 0.0 for s, w in shares()),
+                   DEADLINE_S, 'a status with time simulating and writing')
+        assert call(executor, probe, SetBool, '/attitude_dynamics/pause',
+                    SetBool.Request(data=True)).success
+        count = len(shares())
+        # One status written before the pause may arrive after its answer (another topic), and
+        # the window open at the pause holds some running time: from the third on, none.
+        spin_until(executor, lambda: len(shares()) >= count + 4, DEADLINE_S, 'four reports more')
+    running, paused = shares()[:count], shares()[count + 2:]
+    # Shares of the same window of wall time, of things that never overlap.
+    assert all(0.0 <= s and 0.0 <= w and s + w <= 1.0 for s, w in running + paused)
+    assert all(s == 0.0 and w < 0.01 for s, w in paused), paused  # the status's own write
+
+
 def test_bad_torque_input_is_dropped_without_touching_the_state():
     # NaN, inf and unknown frames, flooded: the trajectory must stay the torque-free one.
     with ros_context() as (context, executor):

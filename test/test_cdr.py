@@ -4,11 +4,11 @@
 The CDR bytes the plant packs itself, checked against the middleware's own (de)serialiser.
 
 The truth is rclpy's ``deserialize_message``: the packed bytes must read back as the message
-object they were packed from, for every type and shape the plant publishes (frame ids of every
-length mod 8 move the alignment of what follows; 0 to 4 wheels).
+object they were packed from (or whose values they were packed from), for every type and shape
+the plant publishes (frame ids of every length mod 8 move the alignment of what follows; 0 to 4
+wheels).
 """
 
-import copy
 import math
 import random
 
@@ -16,7 +16,8 @@ from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.scene import BodyPose
 from attitude_sim.nodes import cdr
 from attitude_sim.nodes.attitude_node import AttitudeNode
-from attitude_sim.nodes.cdr import CdrLayout, check_layout, output_sender, UnsupportedLayout
+from attitude_sim.nodes.cdr import (CdrLayout, check_layout, message_sender, output_sender,
+                                    UnsupportedLayout)
 from attitude_sim.nodes.outbox import Outbox
 from attitude_sim.nodes.visualization import ArrowSet, MARKERS_CHANGING, SceneMarkers
 from builtin_interfaces.msg import Time
@@ -122,6 +123,37 @@ def test_fields_outside_the_changing_paths_keep_their_template_values():
     assert (read.header.frame_id, read.vector.x) == ('body', 2.5)
 
 
+@pytest.mark.parametrize('message_type, changing', CASES)
+def test_packing_flat_values_reads_back_as_the_template_given_them(message_type, changing):
+    rng = random.Random(5)
+    for length in range(9):
+        layout = CdrLayout(template(message_type, 'g' * length), changing)
+        for _ in range(3):
+            # The stamp (or the clock) first: an int32 and a uint32; then doubles.
+            values = [rng.randrange(2**31), rng.randrange(10**9)] + [
+                rng.uniform(-1e6, 1e6) for _ in range(layout.size - 2)]
+            message = layout.message_from(values)
+            assert deserialize_message(layout.pack(values), message_type) == message, length
+            assert layout.values_of(message) == values
+            assert layout.pack(tuple(values)) == layout.serialize(message)
+    with pytest.raises(ValueError, match='values for a layout'):
+        layout.pack(values[:-1])
+
+
+def test_flat_values_follow_the_field_order_of_the_message():
+    """Hand-worked: an Imu's orientation, then (after its covariance) its angular velocity."""
+    message = template(Imu, 'body')
+    layout = CdrLayout(message, ('header.stamp', 'orientation', 'angular_velocity'))
+    read = deserialize_message(layout.pack((3, 7, 0.1, 0.2, 0.3, 0.9, -1.0, -2.0, -3.0)), Imu)
+    assert (read.header.stamp.sec, read.header.stamp.nanosec) == (3, 7)
+    assert (read.orientation.x, read.orientation.y, read.orientation.z, read.orientation.w) == \
+        (0.1, 0.2, 0.3, 0.9)
+    assert (read.angular_velocity.x, read.angular_velocity.y, read.angular_velocity.z) == \
+        (-1.0, -2.0, -3.0)
+    assert read.header.frame_id == 'body' and read.linear_acceleration_covariance[0] == -1.0
+    assert layout.size == 9
+
+
 def test_what_cannot_be_packed_is_refused_with_the_reason():
     with pytest.raises(UnsupportedLayout, match='string cannot change'):
         CdrLayout(template(Vector3Stamped, 'body'), ('header',))
@@ -132,7 +164,7 @@ def test_what_cannot_be_packed_is_refused_with_the_reason():
     message = template(JointState, 'body', 2)
     layout = CdrLayout(message, ('header.stamp', 'velocity', 'effort'))
     message.velocity = [1.0, 2.0, 3.0]
-    with pytest.raises(ValueError, match='changed length'):
+    with pytest.raises(ValueError, match='a sequence changed length'):
         layout.serialize(message)
 
 
@@ -194,61 +226,73 @@ class RecordingPublisher:
         self.published.append(message)
 
 
-def test_the_sender_queues_bytes_and_falls_back_to_the_message_object_with_a_reason():
+def test_the_sender_queues_bytes_and_falls_back_to_message_objects_with_a_reason(monkeypatch):
     publisher, said, outbox = RecordingPublisher(), [], Outbox()
     message = template(Vector3Stamped, 'body')
     send = output_sender(publisher, message, ('header.stamp', 'vector'), outbox, said.append)
-    message.vector.y = -4.0
-    send(message)
-    message.vector.y = 7.0  # refilled before the outbox is flushed: what was sent stays
-    send(message)
+    send((1, 2, 0.0, -4.0, 0.0))
+    send((1, 3, 0.0, 7.0, 0.0))
     assert publisher.published == []  # queued, not yet written
     outbox.flush()
     assert all(isinstance(data, bytes) for data in publisher.published) and not said
-    assert [deserialize_message(data, Vector3Stamped).vector.y
-            for data in publisher.published] == [-4.0, 7.0]
-    assert deserialize_message(publisher.published[-1], Vector3Stamped) == message
-    # The construction's probe values went into a copy, not into the message.
-    assert message.vector.x == 0.0 and message.header.stamp.sec == 0
+    read = [deserialize_message(data, Vector3Stamped) for data in publisher.published]
+    assert [(m.header.stamp.nanosec, m.vector.y) for m in read] == [(2, -4.0), (3, 7.0)]
+    assert read[0].header.frame_id == 'body'
+    # The template is not touched: neither the check's probe values nor the samples' go in.
+    assert message.vector.y == 0.0 and message.header.stamp.sec == 0
 
-    text = WideText()
-    send = output_sender(publisher, text, ('text',), outbox, said.append)
-    text.text = 'first'
-    send(text)
-    text.text = 'second'
+    # A refilled message: its values are read when it is sent.
+    message_send = message_sender(publisher, message, ('header.stamp', 'vector'), outbox)
+    message.vector.z = 9.0
+    message_send(message)
+    message.vector.z = 1.0  # refilled before the outbox is flushed: what was sent stays
     outbox.flush()
-    sent = publisher.published[-1]
-    assert sent is not text and sent.text == 'first'  # a copy, made when queued
-    assert said == ['publishing recorded as a message object: text: wstring is not covered']
+    assert deserialize_message(publisher.published[-1], Vector3Stamped).vector.z == 9.0
+
+    # A layout that does not check out: message objects, said once.
+    monkeypatch.setattr(cdr, 'check_layout', lambda layout: 'broken here')
+    send = output_sender(publisher, message, ('header.stamp', 'vector'), outbox, said.append)
+    message_send = message_sender(publisher, message, ('header.stamp', 'vector'), outbox,
+                                  said.append)
+    send((4, 5, 1.0, 2.0, 3.0))
+    message_send(message)
+    message.vector.z = 2.0
+    outbox.flush()
+    sent, sent_message = publisher.published[-2:]
+    assert isinstance(sent, Vector3Stamped) and (sent.header.stamp.sec, sent.vector.z) == (4, 3.0)
+    assert sent.header.frame_id == 'body'
+    assert sent_message is not message and sent_message.vector.z == 1.0  # a copy, when queued
+    assert said == ['publishing recorded as a message object: broken here'] * 2
+    # A message that cannot be laid out at all is a mistake in the plant: refused at start-up.
+    with pytest.raises(UnsupportedLayout, match='not covered'):
+        output_sender(publisher, WideText(), ('text',), outbox)
 
 
-def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place(monkeypatch):
-    message = template(Vector3Stamped, 'body')
-    layout = CdrLayout(message, ('header.stamp', 'vector'))
-    assert check_layout(layout, copy.deepcopy(message)) is None
+def test_the_check_catches_a_layout_that_packs_a_field_in_the_wrong_place():
+    layout = CdrLayout(template(Vector3Stamped, 'body'), ('header.stamp', 'vector'))
+    assert check_layout(layout) is None
     pack_into, offset, *rest = layout._runs[-1]
     layout._runs = layout._runs[:-1] + ((pack_into, offset - 8, *rest),)
-    assert 'do not read back' in check_layout(layout, copy.deepcopy(message))
-    # And output_sender then publishes the message object.
-    monkeypatch.setattr(cdr, 'check_layout', lambda layout, message: 'broken here')
-    publisher, said = RecordingPublisher(), []
-    outbox = Outbox()
-    output_sender(publisher, message, ('header.stamp', 'vector'), outbox, said.append)(message)
-    outbox.flush()
-    assert publisher.published == [message] and said[0].endswith('broken here')
+    assert 'do not read back' in check_layout(layout)
 
 
 def record_packing(monkeypatch):
-    """Return the list that records every message packed: (type, bytes, the message as filled)."""
-    packed = []
-    serialize = CdrLayout.serialize
+    """
+    Return the list that records every message packed: (type, bytes, the message it means).
 
-    def recording(layout, message):
-        data = serialize(layout, message)
-        packed.append((type(message), data, copy.deepcopy(message)))
+    The message is the template given the values packed (:meth:`CdrLayout.message_from`), or
+    the message packed from (:meth:`CdrLayout.serialize`, the markers).
+    """
+    packed = []
+    pack = CdrLayout.pack
+
+    def recording(layout, values):
+        data = pack(layout, values)
+        message = layout.message_from(values)
+        packed.append((type(message), data, message))
         return data
 
-    monkeypatch.setattr(CdrLayout, 'serialize', recording)
+    monkeypatch.setattr(CdrLayout, 'pack', recording)
     return packed
 
 

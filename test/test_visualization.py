@@ -4,11 +4,14 @@
 
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.scene import body_pose, equivalent_box
+from attitude_sim.nodes.cdr import CdrLayout
 from attitude_sim.nodes.visualization import (ArrowSet, AXES_NAMESPACE, BODY_NAMESPACE,
                                               MOMENTUM_NAMESPACE, mount_transforms,
-                                              PoseMessages, SceneMarkers)
+                                              POSE_CHANGING, POSE_VALUES, PoseMessages,
+                                              SceneMarkers, TF_CHANGING)
 from builtin_interfaces.msg import Time
 import numpy as np
+from rclpy.serialization import deserialize_message
 from scipy.spatial.transform import Rotation
 from test_scene import a_sample, WHEEL_AXES
 from visualization_msgs.msg import Marker
@@ -25,13 +28,30 @@ def xyzw(quaternion):
     return (quaternion.x, quaternion.y, quaternion.z, quaternion.w)
 
 
+def filled(template, changing, values):
+    """Return the message the plant's bytes carry: the template with the values packed in."""
+    layout = CdrLayout(template, changing)
+    return deserialize_message(layout.pack(values), type(template))
+
+
+def pose_messages(messages, stamp, body):
+    """Return (odometry, pose, transform) as the plant sends them for one body pose."""
+    return (filled(messages.odometry, ('header.stamp', *POSE_CHANGING['odometry']),
+                   POSE_VALUES['odometry'](stamp, body)),
+            filled(messages.pose, ('header.stamp', *POSE_CHANGING['pose']),
+                   POSE_VALUES['pose'](stamp, body)),
+            # What TF world -> body sends (tf2_msgs wraps exactly this TransformStamped; its
+            # paths through the TFMessage name the same fields in the same order).
+            filled(messages.transform, [p.replace('transforms.', '') for p in TF_CHANGING],
+                   POSE_VALUES['tf'](stamp, body)))
+
+
 def test_odometry_pose_and_the_tf_transform_carry_one_body_pose_in_the_documented_frames():
-    stamp = Time(sec=12, nanosec=340_000_000)
-    messages = PoseMessages(stamp, 'world', 'body')
+    stamp = (12, 340_000_000)
+    messages = PoseMessages('world', 'body')
     sample = a_sample()
     body = body_pose(sample, (7.0e6, 1.0, -2.0), (0.0, 7500.0, 1.0))
-    messages.fill(body)
-    odometry, pose, transform = messages.odometry, messages.pose, messages.transform
+    odometry, pose, transform = pose_messages(messages, stamp, body)
     # REP 105 / nav_msgs/Odometry: pose in header.frame_id, twist in child_frame_id.
     assert (odometry.header.frame_id, odometry.child_frame_id) == ('world', 'body')
     assert (odometry.header.stamp.sec, odometry.header.stamp.nanosec) == (12, 340_000_000)
@@ -43,17 +63,17 @@ def test_odometry_pose_and_the_tf_transform_carry_one_body_pose_in_the_documente
     assert not odometry.pose.covariance.any() and not odometry.twist.covariance.any()
     # PoseStamped: the same pose, frame, stamp.
     assert pose.header == odometry.header and pose.pose == odometry.pose.pose
-    # What TF world -> body would send (tf2_msgs wraps exactly this TransformStamped).
     assert (transform.header.frame_id, transform.child_frame_id) == ('world', 'body')
-    assert transform.header.stamp == stamp
+    assert transform.header.stamp == odometry.header.stamp
     assert xyz(transform.transform.translation) == body.position
     assert xyzw(transform.transform.rotation) == sample.quaternion
-    # Refilled, not rebuilt: a later sample shows in all three.
+    # Another sample: all three show it; with no orbit the body sits at the origin at rest.
     later = body_pose(a_sample(seconds=2.0))
-    messages.fill(later)
+    odometry, pose, transform = pose_messages(messages, (14, 0), later)
     assert xyzw(pose.pose.orientation) == xyzw(transform.transform.rotation) == \
-        later.orientation
-    assert xyz(transform.transform.translation) == (0.0, 0.0, 0.0)
+        xyzw(odometry.pose.pose.orientation) == later.orientation
+    assert xyz(transform.transform.translation) == xyz(odometry.twist.twist.linear) == \
+        (0.0, 0.0, 0.0)
 
 
 def test_mounted_frames_become_static_transforms_from_the_body():

@@ -143,6 +143,8 @@ class AttitudeNode(Node):
             (self._inertial_frame, self._body_frame, values['lvlh_frame_id']), self._outbox)
         self._diagnostics = DiagnosticsOutput(self, self._outbox)
         self._reported_timeouts = 0
+        # Wall s in the simulator since the last pace status, and when that was (perf_counter).
+        self._simulating_s, self._shares_since = 0.0, time.perf_counter()
         self.create_timer(PACE_REPORT_PERIOD_S, self._on_pace_timer, clock=self._steady)
         self._inputs = self._command_inputs(values)
         for command_input in self._inputs:
@@ -287,7 +289,9 @@ class AttitudeNode(Node):
                 if bound is not None and bound < until_ns:
                     until_ns = bound
             before_ns = simulator.time_ns
+            advance_start = time.perf_counter()
             samples = simulator.advance(until_ns)
+            self._simulating_s += time.perf_counter() - advance_start
             for sample in samples:
                 self._publish(sample, wall_ns)
             # The queued writes count: they are made when the burst ends.
@@ -510,6 +514,15 @@ class AttitudeNode(Node):
         self._diagnostics.publish(f'sensor {status.name}', max(status.time_ns, 0), level,
                                   message, values)
 
+    def _wall_shares(self):
+        """Return the status values of the wall time simulating and writing since the last."""
+        now = time.perf_counter()
+        elapsed = max(now - self._shares_since, 1e-9)
+        shares = (('wall_share_simulating', f'{self._simulating_s / elapsed:.3f}'),
+                  ('wall_share_writing', f'{self._outbox.take_written_s() / elapsed:.3f}'))
+        self._simulating_s, self._shares_since = 0.0, now
+        return shares
+
     def _on_pace_timer(self):
         """Publish the pace and inputs status (once a second of wall time)."""
         pacer, run, gate = self._pacer, self._run, self._run.gate
@@ -530,6 +543,7 @@ class AttitudeNode(Node):
             ('real_time_factor_achieved', 'n/a' if achieved is None else f'{achieved:.4g}'),
             ('steps_late', str(pacer.steps_late)),
             ('pace_dropped_s', f'{pacer.dropped_ns * 1e-9:.9f}'),
+            *self._wall_shares(),
         ]
         for command_input in self._inputs:
             values += command_input.counts()

@@ -6,11 +6,13 @@ Publishing a refilled message as CDR bytes packed here: the plant's per-sample o
 ``Publisher.publish(message)`` converts the Python message to its C struct field by field before
 the middleware serialises it: about 6 µs for a ``Vector3Stamped`` and 20 µs for an ``Odometry``
 (its two 36-double covariances), more than all the rest of a sample costs. ``publish(bytes)``
-hands serialised bytes straight to the middleware (2 µs). The plant refills the same message
-object for every sample, and only a few of its fields change: a :class:`CdrLayout` serialises
-the message once, remembers where the changing fields lie, and per sample packs just those
-(``struct.pack_into``) into a copy of the bytes. The message object stays what the node fills
-and what the tests read; the bytes are checked against it at construction (see below).
+hands serialised bytes straight to the middleware (2 µs). Only a few fields of the plant's
+messages change from sample to sample: a :class:`CdrLayout` serialises a template message once,
+remembers where the changing fields lie, and per sample packs just their values
+(``struct.pack_into``) into a copy of those bytes. The values come straight from the sample, as
+one flat tuple per message (:meth:`CdrLayout.pack`): filling a message object and reading it
+back costs, through its Python properties, three times as much as packing. What they mean as a
+message (:meth:`CdrLayout.message_from`) is what the tests read and what the fallback below sends.
 
 The encoding is the one of ROS 2's DDS middlewares: a 4-byte encapsulation header (plain CDR,
 little endian, ``00 01 00 00``), then the fields in declaration order, each primitive aligned
@@ -20,10 +22,10 @@ and the NUL; a sequence is its ``uint32`` count and then its elements; a fixed a
 elements (primitives or messages). Strings and sequence lengths are the template's: they must
 not change afterwards (the plant's frame ids, wheel names and markers do not).
 
-:func:`output_sender` checks a layout when it is made: it fills every changing field with a
-distinct value, deserialises the packed bytes with the middleware's own serialiser and compares
-the result with the message; on any difference (another middleware's encoding, a big-endian
-host, a field type not covered here) its sender queues a copy of the message object instead.
+:func:`output_sender` checks a layout when it is made: it gives every changing field a distinct
+value, deserialises the packed bytes with the middleware's own serialiser and compares the result
+with the template given the same values; on any difference (another middleware's encoding, a
+big-endian host) its sender queues message objects instead.
 """
 
 import copy
@@ -65,6 +67,7 @@ class _Leaf:
 
     def __init__(self, path, code, count, offset):
         self.path, self.code, self.count, self.offset = path, code, count, offset
+        self.get = _getter(path)
 
     @property
     def struct_format(self):
@@ -97,6 +100,7 @@ class CdrLayout:
         self._pieces = []  # (offset, struct format, values) of everything, in order
         self._leaves = []  # the leaves of the changing paths, in order
         self._changing = tuple(changing)
+        self._template_message = copy.deepcopy(message)
         size = self._walk(message, '', 0)
         self.template = bytearray(CDR_LE_HEADER + bytes(size))
         for offset, fmt, values in self._pieces:
@@ -165,53 +169,98 @@ class CdrLayout:
         return offset + size * len(values)
 
     def _make_runs(self):
-        """Group the changing leaves: scalars next to each other pack with one struct."""
-        runs, group = [], []
+        """
+        Group the changing leaves into runs ``(pack_into, offset, start, stop)``.
+
+        ``values[start:stop]`` (the flat values, see :meth:`pack`) fill one run: scalars next
+        to each other pack with one ``struct``, an array with one of its own.
+        """
+        runs, group, start = [], [], 0
         offsets = [offset for offset, _, _ in self._pieces]
+
+        def close(group, start):
+            if not group:
+                return start
+            fmt, end = '<', group[0].offset
+            for leaf in group:
+                fmt += 'x' * (leaf.offset - end) + leaf.code
+                end = leaf.offset + struct.calcsize('<' + leaf.code)
+            runs.append((struct.Struct(fmt).pack_into, 4 + group[0].offset, start,
+                         start + len(group)))
+            return start + len(group)
+
         for leaf in self._leaves:
             if leaf.count is not None:
-                runs.extend(self._scalar_run(group))
+                start = close(group, start)
                 group = []
                 runs.append((struct.Struct('<' + leaf.struct_format).pack_into, 4 + leaf.offset,
-                             _getter(leaf.path), True, leaf.count))
+                             start, start + leaf.count))
+                start += leaf.count
                 continue
             # A field in between (a string, a constant) must keep its bytes: a new run.
             if group and any(group[-1].offset < o < leaf.offset for o in offsets):
-                runs.extend(self._scalar_run(group))
+                start = close(group, start)
                 group = []
             group.append(leaf)
-        runs.extend(self._scalar_run(group))
+        self.size = close(group, start)
         return tuple(runs)
 
-    @staticmethod
-    def _scalar_run(group):
-        if not group:
-            return ()
-        fmt, end = '<', group[0].offset
-        for leaf in group:
-            fmt += 'x' * (leaf.offset - end) + leaf.code
-            end = leaf.offset + struct.calcsize('<' + leaf.code)
-        paths = [leaf.path for leaf in group]
-        if len(group) == 1:
-            single = _getter(paths[0])
-            getter = lambda message: (single(message),)  # noqa: E731 (one value: a tuple too)
-        elif not any('[' in path for path in paths):
-            getter = operator.attrgetter(*paths)  # several paths: a tuple of their values
-        else:
-            getters = [_getter(path) for path in paths]
-            getter = lambda message: [get(message) for get in getters]  # noqa: E731
-        return ((struct.Struct(fmt).pack_into, 4 + group[0].offset, getter, False, None),)
+    def pack(self, values):
+        """
+        Return the CDR bytes of the template with the changing fields set to ``values``.
+
+        ``values``: a sequence of the changing fields' primitive values, flat, in declaration
+        order (an array or a sequence contributes its elements; a nested message its fields),
+        e.g. ``(sec, nanosec, x, y, z)`` for ``Vector3Stamped`` with ``('header.stamp',
+        'vector')`` changing. :attr:`size` of them.
+        """
+        if len(values) != self.size:
+            raise ValueError('%d values for a layout of %d (a sequence changed length?)'
+                             % (len(values), self.size))
+        buffer = self.template
+        for pack_into, offset, start, stop in self._runs:
+            pack_into(buffer, offset, *values[start:stop])
+        return bytes(buffer)
+
+    def values_of(self, message):
+        """Return the flat values :meth:`pack` takes, read from ``message`` (of its shape)."""
+        values = []
+        for leaf in self._leaves:
+            value = leaf.get(message)
+            if leaf.count is None:
+                values.append(value)
+            else:
+                values.extend(value)
+        return values
 
     def serialize(self, message):
         """Return the CDR bytes of ``message`` (the template's shape, its current values)."""
-        buffer = self.template
-        for pack_into, offset, getter, is_array, count in self._runs:
-            values = getter(message)
-            if is_array and len(values) != count:
-                raise ValueError('a sequence of the message changed length: %d, was %d'
-                                 % (len(values), count))
-            pack_into(buffer, offset, *values)
-        return bytes(buffer)
+        return self.pack(self.values_of(message))
+
+    def message_from(self, values):
+        """
+        Return a copy of the template with the changing fields set to ``values``.
+
+        The copy is as the middleware carries the template (``float`` fields rounded to single
+        precision).
+        """
+        if len(values) != self.size:
+            raise ValueError('%d values for a layout of %d' % (len(values), self.size))
+        # Through the middleware, not copy.deepcopy: a copy would keep objects the template
+        # shares (the markers' one stamp), and values meant for one field would go into all.
+        message = deserialize_message(serialize_message(self._template_message),
+                                      type(self._template_message))
+        start = 0
+        for leaf in self._leaves:
+            parent_path, _, name = leaf.path.rpartition('.')
+            parent = _getter(parent_path)(message) if parent_path else message
+            if leaf.count is None:
+                setattr(parent, name, values[start])
+                start += 1
+            else:
+                setattr(parent, name, list(values[start:start + leaf.count]))
+                start += leaf.count
+        return message
 
 
 def _within(path, changing):
@@ -237,29 +286,28 @@ def _getter(path):
     return get
 
 
-def check_layout(layout, message):
+def check_layout(layout):
     """
-    Return None if ``layout`` serialises ``message`` as the middleware does, else why not.
+    Return None if ``layout`` packs its values as the middleware serialises them, else why not.
 
-    Every changing value of ``message`` (each element of an array too) gets a value of its own
-    first (pass a copy), so a field packed in another's place shows; the packed bytes are then
-    read back with the middleware's deserialiser and compared with the message as the
-    middleware's own bytes carry it (a ``float`` field holds a Python float: the wire rounds
-    it to single precision).
+    Every changing value (each element of an array too) gets a value of its own, so a field
+    packed in another's place shows; the packed bytes are read back with the middleware's
+    deserialiser and compared with the template given those values as the middleware's own
+    bytes carry it (a ``float`` field holds a Python float: the wire rounds it to single
+    precision).
     """
     if sys.byteorder != 'little':
         return 'a big-endian host'
-    if serialize_message(message)[:4] != CDR_LE_HEADER:
-        return 'the middleware does not encode plain little-endian CDR'
-    serial = 0
+    values, serial = [], 0
     for leaf in layout._leaves:
-        parent_path, _, name = leaf.path.rpartition('.')
-        parent = _getter(parent_path)(message) if parent_path else message
-        values = [_probe_value(leaf.code, serial + k) for k in range(leaf.count or 1)]
-        serial += len(values)
-        setattr(parent, name, values[0] if leaf.count is None else values)
-    carried = deserialize_message(serialize_message(message), type(message))
-    if deserialize_message(layout.serialize(message), type(message)) != carried:
+        values += [_probe_value(leaf.code, serial + k) for k in range(leaf.count or 1)]
+        serial += leaf.count or 1
+    message = layout.message_from(values)
+    data = serialize_message(message)
+    if data[:4] != CDR_LE_HEADER:
+        return 'the middleware does not encode plain little-endian CDR'
+    carried = deserialize_message(data, type(message))
+    if deserialize_message(layout.pack(values), type(message)) != carried:
         return 'the packed bytes do not read back as the message'
     return None
 
@@ -276,24 +324,44 @@ def _probe_value(code, index):
 
 def output_sender(publisher, message, changing, outbox, log=None):
     """
-    Return ``send(message)``: queue the publish of ``message`` as packed CDR bytes, or as itself.
+    Return ``send(values)``: queue the publish of ``message`` with ``values`` as packed CDR bytes.
 
+    ``message`` is the template (its strings and sequence lengths are fixed from now on),
+    ``changing`` and ``values`` as for :class:`CdrLayout` and :meth:`CdrLayout.pack`.
     ``outbox`` (:class:`~attitude_sim.nodes.outbox.Outbox`) makes the writes when it is
-    flushed; the message may be refilled meanwhile: the bytes, or else a copy, are queued.
-    The message's current shape (strings, sequence lengths) is the template; ``changing`` as
-    for :class:`CdrLayout`. When the layout cannot be made or does not check out
-    (:func:`check_layout`), ``send`` queues a copy of the message object (and ``log``, if
-    given, is called once with why).
+    flushed. When the layout does not check out (:func:`check_layout`: another middleware's
+    encoding, a big-endian host), ``send`` queues the template with ``values`` as a message
+    object instead (and ``log``, if given, is called once with why).
+
+    Raises
+    ------
+    UnsupportedLayout
+        When ``message`` cannot be laid out at all (a field type this module does not cover).
+
     """
-    try:
-        layout = CdrLayout(message, changing)
-        problem = check_layout(layout, copy.deepcopy(message))
-    except UnsupportedLayout as error:
-        problem = str(error)
-    publish, put = publisher.publish, outbox.put
-    if problem is not None:
-        if log is not None:
-            log('publishing %s as a message object: %s' % (publisher.topic_name, problem))
-        return lambda filled: put(publish, copy.deepcopy(filled))
-    serialize = layout.serialize
-    return lambda filled: put(publish, serialize(filled))
+    layout, packs = _checked_layout(publisher, message, changing, log)
+    put, publish = outbox.put, publisher.publish
+    convert = layout.pack if packs else layout.message_from
+    return lambda values: put(publish, convert(values))
+
+
+def message_sender(publisher, message, changing, outbox, log=None):
+    """
+    Return ``send(message)``: as :func:`output_sender`, for a message refilled in place.
+
+    ``send`` packs the changing fields read from the message it is given (the template's
+    shape), or queues a copy of it when the layout does not check out.
+    """
+    layout, packs = _checked_layout(publisher, message, changing, log)
+    put, publish = outbox.put, publisher.publish
+    convert = layout.serialize if packs else copy.deepcopy
+    return lambda filled: put(publish, convert(filled))
+
+
+def _checked_layout(publisher, message, changing, log):
+    """Return ``(layout, whether it packs as the middleware does)``, logging why not."""
+    layout = CdrLayout(message, changing)
+    problem = check_layout(layout)
+    if problem is not None and log is not None:
+        log('publishing %s as a message object: %s' % (publisher.topic_name, problem))
+    return layout, problem is None

@@ -16,10 +16,15 @@ def message_class(type_name):
     return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
+def stamp_values(nanoseconds):
+    """Return ``(sec, nanosec)`` of a ``builtin_interfaces/Time`` holding ``nanoseconds``."""
+    return divmod(int(nanoseconds), NANOSECONDS_PER_SECOND)
+
+
 def stamp_from_nanoseconds(nanoseconds, stamp=None):
     """Fill (or make) a ``builtin_interfaces/Time`` holding exactly ``nanoseconds``."""
     stamp = Time() if stamp is None else stamp
-    stamp.sec, stamp.nanosec = divmod(int(nanoseconds), NANOSECONDS_PER_SECOND)
+    stamp.sec, stamp.nanosec = stamp_values(nanoseconds)
     return stamp
 
 

@@ -55,6 +55,7 @@ class Outbox:
         self._listened = []
         self._writes = []  # (publish, data) in the order made
         self._write_s = 0.0  # wall s per write, smoothed over the flushes
+        self._written_s = 0.0  # wall s in the writes since the last take_written_s()
 
     def track(self, publisher):
         """Return the :class:`Listened` of ``publisher``, refreshed by :meth:`refresh`."""
@@ -85,5 +86,11 @@ class Outbox:
         start = time.perf_counter()
         for publish, data in writes:
             publish(data)
-        per_write = (time.perf_counter() - start) / len(writes)
-        self._write_s += WEIGHT * (per_write - self._write_s)
+        elapsed = time.perf_counter() - start
+        self._written_s += elapsed
+        self._write_s += WEIGHT * (elapsed / len(writes) - self._write_s)
+
+    def take_written_s(self):
+        """Return the wall time the writes took since the last call, s (and start again)."""
+        written, self._written_s = self._written_s, 0.0
+        return written

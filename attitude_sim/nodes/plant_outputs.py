@@ -6,28 +6,28 @@ attitude_node's outputs: the per-sample topics, ``/clock`` and ``/diagnostics``.
 Which topics exist is the ``outputs`` parameter (names from the table in
 :mod:`attitude_sim.nodes.plant_topics`, which also gives every topic's name and type); the
 visual ones (Odometry, Pose, markers, TF) are filled by :mod:`attitude_sim.nodes.visualization`.
-Every message of one sample carries the same stamp, the sample's simulation time: all headers
-share one ``Time`` object, refilled per sample. One message object per topic is refilled for
-every sample, and published as the CDR bytes :mod:`attitude_sim.nodes.cdr` packs from it
-(only the fields that change per sample are read): rclpy's conversion of a message object costs
-more than the rest of a sample. A topic with no subscriber is neither filled nor written, and
-the writes are queued in the node's outbox, which sends them when the callback ends
-(:mod:`attitude_sim.nodes.outbox`).
+Every message of one sample carries the same stamp, the sample's simulation time. Each topic
+has a template message (frames and constants set once) and a function of the sample giving the
+values of its changing fields, which :mod:`attitude_sim.nodes.cdr` packs into the template's
+CDR bytes: rclpy's conversion of a message object costs more than the rest of a sample, and
+filling one and reading it back costs more than the packing. The markers, a few times a second,
+are filled as a message and packed from it. A topic with no subscriber is neither computed nor
+written, and the writes are queued in the node's outbox, which sends them when the callback
+ends (:mod:`attitude_sim.nodes.outbox`).
 """
 
 import copy
 import math
 
 from attitude_sim.core.scene import body_pose, Decimator
-from attitude_sim.nodes.cdr import output_sender
-from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vector3,
-                                         stamp_from_nanoseconds)
+from attitude_sim.nodes.cdr import message_sender, output_sender
+from attitude_sim.nodes.messages import message_class, stamp_from_nanoseconds, stamp_values
 from attitude_sim.nodes.parameters import ParameterSpec, Range
 from attitude_sim.nodes.plant_parameters import wheel_axes
 from attitude_sim.nodes.plant_topics import OUTPUT_NAMES, row_of, TF_AVAILABLE, topic_of
 from attitude_sim.nodes.visualization import (MARKERS_CHANGING, mount_transforms,
-                                              part_arrow_sets, POSE_CHANGING, PoseMessages,
-                                              SceneMarkers, TF_CHANGING)
+                                              part_arrow_sets, POSE_CHANGING, POSE_VALUES,
+                                              PoseMessages, SceneMarkers, TF_CHANGING)
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, QuaternionStamped, Vector3Stamped
@@ -85,11 +85,12 @@ def table_publisher(node, row, qos=STATE_QOS):
 
 def output_writer(node, publisher, message, changing, outbox):
     """
-    Return ``(send(message), listened)`` for a publisher's per-sample message.
+    Return ``(send(values), listened)`` for a publisher's per-sample message.
 
-    ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it, into ``outbox``;
-    ``listened`` is the publisher's :class:`~attitude_sim.nodes.outbox.Listened`: fill and
-    send only while ``listened.heard``.
+    ``send`` as :func:`~attitude_sim.nodes.cdr.output_sender` makes it from the template
+    ``message``, into ``outbox``; ``listened`` is the publisher's
+    :class:`~attitude_sim.nodes.outbox.Listened`: compute the values and send only while
+    ``listened.heard``.
     """
     return (output_sender(publisher, message, changing, outbox, node.get_logger().info),
             outbox.track(publisher))
@@ -97,10 +98,11 @@ def output_writer(node, publisher, message, changing, outbox):
 
 def table_writer(node, row, message, changing, outbox, qos=STATE_QOS):
     """
-    Return :func:`output_writer`'s pair for a row's per-sample message, stamp included.
+    Return :func:`output_writer`'s pair for a row's per-sample message, stamp first.
 
-    ``message`` is complete but for ``header.stamp`` and the fields ``changing`` names: every
-    other field is fixed from now on.
+    ``message`` is the template, complete but for ``header.stamp`` and the fields ``changing``
+    names: every other field is fixed from now on. ``send`` takes the stamp's two values
+    (:func:`~attitude_sim.nodes.messages.stamp_values`) and then those of ``changing``.
     """
     return output_writer(node, table_publisher(node, row, qos), message,
                          ('header.stamp',) + tuple(changing), outbox)
@@ -137,36 +139,28 @@ class SampleOutputs:
         selected = set(values['outputs'])
         inertial, body = values['inertial_frame_id'], values['body_frame_id']
         frames = {'inertial': inertial, 'body': body}
-        self._stamp = Time()  # every header's stamp: one object, refilled per sample
-        # (message, send(message), fill(message, sample) or None, Listened)
-        self._writers = []
+        self._state_writers = []  # (send(values), values(stamp, sample), Listened)
+        self._pose_writers = []  # (send(values), values(stamp, body pose), Listened)
 
-        def add(message, row, changing, fill=None):
-            send, listened = table_writer(node, row, message, changing, outbox)
-            self._writers.append((message, send, fill, listened))
-            return listened
-
-        for output, (fill, changing) in _STATE_WRITERS.items():
+        for output, (changing, output_values) in _STATE_WRITERS.items():
             if output not in selected:
                 continue
             row = topic_of(output)
             message = message_class(row.type_name)()
-            message.header.stamp = self._stamp
             message.header.frame_id = frames[row.frame]
             if output == 'imu':
                 message.linear_acceleration_covariance[0] = -1.0  # REP 145: no acceleration
-            add(message, row, changing, fill)
+            send, listened = table_writer(node, row, message, changing, outbox)
+            self._state_writers.append((send, output_values, listened))
 
-        self._poses = None
-        self._pose_listened = []  # the Listened of the topics that carry the pose
-        if selected & {'odometry', 'pose', 'tf'}:
-            self._poses = PoseMessages(self._stamp, inertial, body)
-            for output in ('odometry', 'pose'):
-                if output in selected:
-                    self._pose_listened.append(add(getattr(self._poses, output),
-                                                   topic_of(output), POSE_CHANGING[output]))
+        poses = PoseMessages(inertial, body)
+        for output in ('odometry', 'pose'):
+            if output in selected:
+                send, listened = table_writer(node, topic_of(output), getattr(poses, output),
+                                              POSE_CHANGING[output], outbox)
+                self._pose_writers.append((send, POSE_VALUES[output], listened))
         self._outbox = outbox
-        self._static = None
+        self._mounts = ()
         if 'tf' not in selected:
             node.get_logger().info("TF off: 'tf' is not in outputs")
         elif not TF_AVAILABLE:
@@ -174,13 +168,12 @@ class SampleOutputs:
                 'TF off: tf2_msgs cannot be imported here (the PyPI ROS 2 wheels lack it); '
                 'attitude/odometry and attitude/pose carry the same pose')
         else:
-            tf = TFMessage(transforms=[self._poses.transform])
             send, listened = output_writer(node, table_publisher(node, row_of('/tf'), TF_QOS),
-                                           tf, TF_CHANGING, outbox)
-            self._writers.append((tf, send, None, listened))
-            self._pose_listened.append(listened)
+                                           TFMessage(transforms=[poses.transform]),
+                                           TF_CHANGING, outbox)
+            self._pose_writers.append((send, POSE_VALUES['tf'], listened))
             if mounts:
-                self._static = TFMessage(transforms=mount_transforms(body, mounts, self._stamp))
+                self._mounts, self._body_frame = mounts, body
                 self._pub_static = table_publisher(node, row_of('/tf_static'), TF_STATIC_QOS)
             node.get_logger().info(f'TF on: {inertial} -> {body} on /tf')
 
@@ -188,19 +181,23 @@ class SampleOutputs:
         if 'markers' in selected:
             arrow_sets = part_arrow_sets(wheel_axes(values)[0],
                                          bool(values['magnetorquer_max_dipole']))
-            self._markers = SceneMarkers(self._stamp, inertial, inertia, values['marker_mass'],
+            self._marker_stamp = Time()  # every marker's stamp: one object, refilled
+            self._markers = SceneMarkers(self._marker_stamp, inertial, inertia,
+                                         values['marker_mass'],
                                          values['markers_momentum_scale'], arrow_sets)
             self._pub_markers = table_publisher(node, topic_of('markers'))
-            self._send_markers, self._markers_listened = output_writer(
-                node, self._pub_markers, self._markers.array, MARKERS_CHANGING, outbox)
+            self._send_markers = message_sender(self._pub_markers, self._markers.array,
+                                                MARKERS_CHANGING, outbox,
+                                                node.get_logger().info)
+            self._markers_listened = outbox.track(self._pub_markers)
             self._marker_schedule = Decimator(values['markers_rate'])
 
         clock = row_of('/clock')
-        self._clock = message_class(clock.type_name)()
         self._send_clock = None
         if values['publish_clock']:
             self._send_clock, self._clock_listened = output_writer(
-                node, table_publisher(node, clock, CLOCK_QOS), self._clock, ('clock',), outbox)
+                node, table_publisher(node, clock, CLOCK_QOS), message_class(clock.type_name)(),
+                ('clock',), outbox)
 
     def reset(self):
         """Start over at t = 0: the markers show the first sample after a reset again."""
@@ -209,28 +206,28 @@ class SampleOutputs:
 
     def publish(self, sample):
         """Publish one sample on every selected topic heard (``/clock`` first: its time)."""
+        stamp = stamp_values(sample.time_ns)
         if self._send_clock is not None and self._clock_listened.heard:
-            stamp_from_nanoseconds(sample.time_ns, self._clock.clock)
-            self._send_clock(self._clock)
-        stamp_from_nanoseconds(sample.time_ns, self._stamp)
+            self._send_clock(stamp)
+        for send, output_values, listened in self._state_writers:
+            if listened.heard:
+                send(output_values(stamp, sample))
         pose = None
-        for listened in self._pose_listened:
+        for send, output_values, listened in self._pose_writers:
             if listened.heard:
-                pose = body_pose(sample, sample.position, sample.velocity)  # None: no orbit
-                self._poses.fill(pose)
-                break
-        for message, send, fill, listened in self._writers:
-            if listened.heard:
-                if fill is not None:
-                    fill(message, sample)
-                send(message)
-        if self._static is not None:
-            # Once, with the first sample; a copy: its stamp is the one every sample refills.
-            self._outbox.put(self._pub_static.publish, copy.deepcopy(self._static))
-            self._static = None
+                if pose is None:
+                    pose = body_pose(sample, sample.position, sample.velocity)  # None: no orbit
+                send(output_values(stamp, pose))
+        if self._mounts:
+            # Once, with the first sample.
+            static = TFMessage(transforms=mount_transforms(
+                self._body_frame, self._mounts, Time(sec=stamp[0], nanosec=stamp[1])))
+            self._outbox.put(self._pub_static.publish, static)
+            self._mounts = ()
         # The schedule runs whoever listens, so the markers keep their sample times.
         if self._markers is not None and self._marker_schedule.due(sample.time_ns) and \
                 self._markers_listened.heard:
+            self._marker_stamp.sec, self._marker_stamp.nanosec = stamp
             array = self._markers.fill(pose or body_pose(sample, sample.position),
                                        sample.angular_momentum)
             if array is self._markers.array:
@@ -239,35 +236,17 @@ class SampleOutputs:
                 self._outbox.put(self._pub_markers.publish, copy.deepcopy(array))
 
 
-def _fill_quaternion(message, sample):
-    set_quaternion(message.quaternion, sample.quaternion)
-
-
-def _fill_euler(message, sample):
-    euler = sample.euler  # (yaw, pitch, roll): the topic's x, y, z is the reverse
-    set_vector3(message.vector, (euler.roll, euler.pitch, euler.yaw))
-
-
-def _fill_rates(message, sample):
-    set_vector3(message.vector, sample.body_rates)
-
-
-def _fill_momentum(message, sample):
-    set_vector3(message.vector, sample.angular_momentum)
-
-
-def _fill_imu(message, sample):
-    set_quaternion(message.orientation, sample.quaternion)
-    set_vector3(message.angular_velocity, sample.body_rates)
-
-
-# The state outputs in table order: (fill(message, sample), the fields it changes).
+# The state outputs in table order: (the fields that change, their values(stamp, sample)),
+# each in the message's field order (CdrLayout.pack).
 _STATE_WRITERS = {
-    'quaternion': (_fill_quaternion, ('quaternion',)),
-    'euler': (_fill_euler, ('vector',)),
-    'body_rates': (_fill_rates, ('vector',)),
-    'imu': (_fill_imu, ('orientation', 'angular_velocity')),
-    'angular_momentum': (_fill_momentum, ('vector',)),
+    'quaternion': (('quaternion',), lambda stamp, sample: (*stamp, *sample.quaternion)),
+    # Euler321 is (yaw, pitch, roll): the topic's x, y, z is the reverse.
+    'euler': (('vector',), lambda stamp, sample: (*stamp, *reversed(sample.euler))),
+    'body_rates': (('vector',), lambda stamp, sample: (*stamp, *sample.body_rates)),
+    'imu': (('orientation', 'angular_velocity'),
+            lambda stamp, sample: (*stamp, *sample.quaternion, *sample.body_rates)),
+    'angular_momentum': (('vector',),
+                         lambda stamp, sample: (*stamp, *sample.angular_momentum)),
 }
 
 
@@ -315,60 +294,36 @@ class SpacecraftOutputs:
     def __init__(self, node, sample, wheel_names, frames, outbox):
         inertial_frame, body_frame, lvlh_frame = frames
         self._outbox = outbox
-        self._stamp = Time()  # every header's stamp: one object, refilled per sample
-        self._topics = []  # (send(message), message, fill(message, sample), Listened)
+        self._topics = []  # (send(values), values(stamp, sample), Listened)
         if sample.wheel_speeds:
             wheels = JointState(name=list(wheel_names), velocity=sample.wheel_speeds,
                                 effort=sample.wheel_torques)
-            self._add(node, 'wheels/state', wheels, body_frame, _fill_wheels,
-                      ('velocity', 'effort'))
+            self._add(node, 'wheels/state', wheels, body_frame, ('velocity', 'effort'),
+                      lambda stamp, s: (*stamp, *s.wheel_speeds, *s.wheel_torques))
         if sample.position is not None:
-            self._add(node, 'orbit/position', PointStamped(), inertial_frame, _fill_position,
-                      ('point',))
-            self._add(node, 'orbit/velocity', Vector3Stamped(), inertial_frame, _fill_velocity,
-                      ('vector',))
+            self._add(node, 'orbit/position', PointStamped(), inertial_frame, ('point',),
+                      lambda stamp, s: (*stamp, *s.position))
+            self._add(node, 'orbit/velocity', Vector3Stamped(), inertial_frame, ('vector',),
+                      lambda stamp, s: (*stamp, *s.velocity))
             self._add(node, 'attitude/lvlh_quaternion', QuaternionStamped(), lvlh_frame,
-                      _fill_lvlh, ('quaternion',))
+                      ('quaternion',), lambda stamp, s: (*stamp, *s.attitude_lvlh))
         if sample.magnetic_field is not None:
             self._add(node, 'environment/magnetic_field', MagneticField(), body_frame,
-                      _fill_field, ('magnetic_field',))
+                      ('magnetic_field',), lambda stamp, s: (*stamp, *s.magnetic_field))
 
-    def _add(self, node, topic, message, frame_id, fill, changing):
-        message.header.stamp = self._stamp
+    def _add(self, node, topic, message, frame_id, changing, output_values):
         message.header.frame_id = frame_id
         send, listened = table_writer(node, row_of(topic), message, changing, self._outbox)
-        self._topics.append((send, message, fill, listened))
+        self._topics.append((send, output_values, listened))
 
     def publish(self, sample):
         """Publish one sample on each of these topics heard (after the state topics)."""
         if not self._topics:
             return
-        stamp_from_nanoseconds(sample.time_ns, self._stamp)
-        for send, message, fill, listened in self._topics:
+        stamp = stamp_values(sample.time_ns)
+        for send, output_values, listened in self._topics:
             if listened.heard:
-                fill(message, sample)
-                send(message)
-
-
-def _fill_wheels(message, sample):
-    message.velocity = sample.wheel_speeds
-    message.effort = sample.wheel_torques
-
-
-def _fill_position(message, sample):
-    set_vector3(message.point, sample.position)
-
-
-def _fill_velocity(message, sample):
-    set_vector3(message.vector, sample.velocity)
-
-
-def _fill_lvlh(message, sample):
-    set_quaternion(message.quaternion, sample.attitude_lvlh)
-
-
-def _fill_field(message, sample):
-    set_vector3(message.magnetic_field, sample.magnetic_field)
+                send(output_values(stamp, sample))
 
 
 def spacecraft_status(sample, wheel_names):

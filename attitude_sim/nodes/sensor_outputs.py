@@ -23,8 +23,7 @@ A sensor with no output at an instant (an outage, a dropout fault) publishes not
 status in ``/diagnostics`` says why.
 """
 
-from attitude_sim.nodes.messages import (message_class, set_quaternion, set_vector3,
-                                         stamp_from_nanoseconds)
+from attitude_sim.nodes.messages import message_class, stamp_values
 from attitude_sim.nodes.plant_topics import row_of
 
 #: Diagnostic level names of the sensor model's levels (OK, WARN, ERROR = 0, 1, 2).
@@ -34,25 +33,6 @@ LEVEL_NAMES = ('OK', 'WARN', 'ERROR')
 def sensor_topic(name):
     """Return the topic of sensor ``name``."""
     return f'sensors/{name}'
-
-
-def _fill_gyro(message, measurement):
-    set_vector3(message.angular_velocity, measurement.angular_velocity)
-    message.angular_velocity_covariance = measurement.covariance
-
-
-def _fill_star_tracker(message, measurement):
-    set_quaternion(message.orientation, measurement.quaternion)
-    message.orientation_covariance = measurement.covariance
-
-
-def _fill_magnetometer(message, measurement):
-    set_vector3(message.magnetic_field, measurement.magnetic_field)
-    message.magnetic_field_covariance = measurement.covariance
-
-
-def _fill_sun(message, measurement):
-    set_vector3(message.vector, measurement.direction)
 
 
 def _imu_without(*fields):
@@ -65,19 +45,24 @@ def _imu_without(*fields):
 
 # Sensor name -> (fill the message from a measurement, the fields it changes, prepare a fresh
 # message once).
+# Per sensor: (the fields that change, their values(stamp, measurement) in field order, what
+# the template sets once).
 _WRITERS = {
-    'gyro': (_fill_gyro, ('angular_velocity', 'angular_velocity_covariance'),
+    'gyro': (('angular_velocity', 'angular_velocity_covariance'),
+             lambda stamp, m: (*stamp, *m.angular_velocity, *m.covariance),
              _imu_without('orientation', 'linear_acceleration')),
-    'star_tracker': (_fill_star_tracker, ('orientation', 'orientation_covariance'),
+    'star_tracker': (('orientation', 'orientation_covariance'),
+                     lambda stamp, m: (*stamp, *m.quaternion, *m.covariance),
                      _imu_without('angular_velocity', 'linear_acceleration')),
-    'magnetometer': (_fill_magnetometer, ('magnetic_field', 'magnetic_field_covariance'), None),
-    'sun': (_fill_sun, ('vector',), None),
+    'magnetometer': (('magnetic_field', 'magnetic_field_covariance'),
+                     lambda stamp, m: (*stamp, *m.magnetic_field, *m.covariance), None),
+    'sun': (('vector',), lambda stamp, m: (*stamp, *m.direction), None),
 }
 
 
 class SensorOutputs:
     """
-    The publishers of the sensors on, one message object each (refilled per output).
+    The publishers of the sensors on, one template message each (packed per output).
 
     Parameters
     ----------
@@ -86,9 +71,10 @@ class SensorOutputs:
     sensors : sequence of (name, frame_id)
         The sensors on (names of ``sensors``).
     writer : callable
-        ``writer(node, row, message, changing)`` returns ``(send(message), listened)`` for a
-        topic-table row (the plant's :func:`~attitude_sim.nodes.plant_outputs.table_writer`
-        with its outbox): a message is filled and sent only while ``listened.heard``.
+        ``writer(node, row, message, changing)`` returns ``(send(values), listened)`` for a
+        topic-table row and its template (the plant's
+        :func:`~attitude_sim.nodes.plant_outputs.table_writer` with its outbox): the values
+        are computed and sent only while ``listened.heard``.
 
     """
 
@@ -98,22 +84,19 @@ class SensorOutputs:
             row = row_of(sensor_topic(name))
             message = message_class(row.type_name)()
             message.header.frame_id = frame_id
-            fill, changing, prepare = _WRITERS[name]
+            changing, output_values, prepare = _WRITERS[name]
             if prepare is not None:
                 prepare(message)
-            self._writers[name] = (message, *writer(node, row, message, changing), fill)
+            self._writers[name] = (*writer(node, row, message, changing), output_values)
 
     def publish(self, measurements):
         """Publish the outputs of one sample heard: ``(sensor, measurement or None)`` pairs."""
         for sensor, measurement in measurements:
             if measurement is None:
                 continue
-            message, send, listened, fill = self._writers[sensor.name]
-            if not listened.heard:
-                continue
-            stamp_from_nanoseconds(measurement.time_ns, message.header.stamp)
-            fill(message, measurement)
-            send(message)
+            send, listened, output_values = self._writers[sensor.name]
+            if listened.heard:
+                send(output_values(stamp_values(measurement.time_ns), measurement))
 
 
 def sensor_diagnostics(status):

@@ -4,15 +4,15 @@
 attitude_node's visual outputs: ``attitude/odometry``, ``attitude/pose``, ``attitude/markers``, TF.
 
 The contents come from :mod:`attitude_sim.core.scene` (the body pose, the box, the arrows);
-this module only writes them into messages, which are built once and refilled (``publish()``
-serialises at once). Every message carries the stamp of the sample it shows and the frames of
+this module gives their templates and values (the markers: one message refilled per update).
+Every message carries the stamp of the sample it shows and the frames of
 ``docs/interface.md``: poses in the inertial frame, twists in the body frame.
 
 - Odometry (REP 105 / ``nav_msgs/Odometry``): ``header.frame_id`` inertial,
   ``child_frame_id`` body; the pose of the body in the inertial frame, the twist in body axes
   (angular = body rates). Covariances 0: the plant's state is exact.
-- ``attitude/pose``: the same pose as a ``PoseStamped`` (the same ``Pose`` object is shared,
-  so both always agree).
+- ``attitude/pose``: the same pose as a ``PoseStamped`` (the values of one pose go into both,
+  :func:`pose_values`, so they always agree).
 - ``attitude/markers``: the body's box, its axes (x red, y green, z blue), the angular momentum
   and any further arrow sets along body-axis directions (reaction wheels, magnetorquers), all in
   the inertial frame, so RViz and Foxglove draw them with the fixed frame set to the inertial
@@ -51,12 +51,6 @@ MAGNETORQUER_COLOR = (0.8, 0.0, 0.8, 1.0)
 _BODY_AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
-def set_pose(pose, body):
-    """Write a :class:`~attitude_sim.core.scene.BodyPose`'s pose into a ``geometry_msgs/Pose``."""
-    set_vector3(pose.position, body.position)
-    set_quaternion(pose.orientation, body.orientation)
-
-
 def mount_transforms(body_frame, mounts, stamp):
     """
     Return the static transforms ``body -> <frame>`` of mounted frames (sensors, actuators).
@@ -88,42 +82,52 @@ def mount_transforms(body_frame, mounts, stamp):
     return transforms
 
 
-#: The fields of the pose messages that :meth:`PoseMessages.fill` changes (besides the stamp).
+#: The fields of the pose messages that change besides the stamp (values: ``POSE_VALUES``).
 POSE_CHANGING = {'odometry': ('pose.pose', 'twist.twist'), 'pose': ('pose',)}
 #: The fields of every marker that :meth:`SceneMarkers.fill` may change (the stamp included).
 MARKERS_CHANGING = ('markers.header.stamp', 'markers.action', 'markers.pose', 'markers.points')
-#: The fields of the TF message (``inertial -> body``) that :meth:`PoseMessages.fill` changes.
+#: The fields of the TF message (``inertial -> body``) that change (values: ``POSE_VALUES``).
 TF_CHANGING = ('transforms.header.stamp', 'transforms.transform')
+
+
+def pose_values(stamp, body):
+    """
+    Return the values of a stamped pose of ``body`` (a :class:`~attitude_sim.core.scene.BodyPose`).
+
+    ``(sec, nanosec, position x, y, z, orientation x, y, z, w)``, the flat values of
+    :meth:`~attitude_sim.nodes.cdr.CdrLayout.pack` for a ``PoseStamped`` (``header.stamp``,
+    ``pose``), and for the ``TransformStamped`` ``inertial -> body`` (``header.stamp``,
+    ``transform``: translation, rotation), which is the same pose.
+    """
+    return (*stamp, *body.position, *body.orientation)
+
+
+def odometry_values(stamp, body):
+    """Return the values of an ``Odometry`` of ``body``: :func:`pose_values`, then the twist."""
+    return (*pose_values(stamp, body), *body.linear_velocity, *body.angular_velocity)
+
+
+#: Each pose topic's values(stamp, body pose): one pose for all, so they cannot disagree.
+POSE_VALUES = {'odometry': odometry_values, 'pose': pose_values, 'tf': pose_values}
 
 
 class PoseMessages:
     """
-    The pose topics' messages, sharing one header, one ``Pose`` and one stamp.
+    The pose topics' templates: ``odometry``, ``pose`` and ``transform``, frames set.
 
-    ``odometry``, ``pose`` and ``transform`` (the ``TransformStamped`` ``inertial -> body``
-    that the TF path sends) are refilled together by :meth:`fill`, so they cannot disagree.
+    ``transform`` is the ``TransformStamped`` ``inertial -> body`` that the TF path sends. Per
+    sample, each takes the :data:`POSE_VALUES` of the same body pose.
     """
 
-    def __init__(self, stamp, inertial_frame, body_frame):
+    def __init__(self, inertial_frame, body_frame):
         self.odometry = Odometry()
-        self.odometry.header.stamp = stamp
         self.odometry.header.frame_id = inertial_frame
         self.odometry.child_frame_id = body_frame
         self.pose = PoseStamped()
-        self.pose.header = self.odometry.header
-        self.pose.pose = self.odometry.pose.pose
+        self.pose.header.frame_id = inertial_frame
         self.transform = TransformStamped()
-        self.transform.header = self.odometry.header
+        self.transform.header.frame_id = inertial_frame
         self.transform.child_frame_id = body_frame
-        self.transform.transform.rotation = self.odometry.pose.pose.orientation
-
-    def fill(self, body):
-        """Write ``body`` (a :class:`~attitude_sim.core.scene.BodyPose`) into every message."""
-        set_pose(self.odometry.pose.pose, body)
-        set_vector3(self.transform.transform.translation, body.position)
-        twist = self.odometry.twist.twist
-        set_vector3(twist.linear, body.linear_velocity)
-        set_vector3(twist.angular, body.angular_velocity)
 
 
 class ArrowSet(NamedTuple):
