@@ -43,8 +43,6 @@ def _imu_without(*fields):
     return mark
 
 
-# Sensor name -> (fill the message from a measurement, the fields it changes, prepare a fresh
-# message once).
 # Per sensor: (the fields that change, their values(stamp, measurement) in field order, what
 # the template sets once).
 _WRITERS = {
