@@ -493,7 +493,8 @@ class AttitudeSimulator:
     # -- time --------------------------------------------------------------------------------
     def sample_time_ns(self, index):
         """Return the instant of sample ``index``, ``floor(index * 1e9 / publish_rate)`` ns."""
-        return math.floor(index * NANOSECONDS_PER_SECOND / self._publish_rate)
+        rate = self._publish_rate  # a Fraction: its integers give the floor exactly, and fast
+        return index * NANOSECONDS_PER_SECOND * rate.denominator // rate.numerator
 
     def _first_sample_index_after(self, time_ns):
         index = math.ceil(time_ns * self._publish_rate / NANOSECONDS_PER_SECOND)
