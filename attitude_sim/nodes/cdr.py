@@ -214,13 +214,16 @@ class CdrLayout:
         e.g. ``(sec, nanosec, x, y, z)`` for ``Vector3Stamped`` with ``('header.stamp',
         'vector')`` changing. :attr:`size` of them.
         """
-        if len(values) != self.size:
-            raise ValueError('%d values for a layout of %d (a sequence changed length?)'
-                             % (len(values), self.size))
+        self._check_count(values)
         buffer = self.template
         for pack_into, offset, start, stop in self._runs:
             pack_into(buffer, offset, *values[start:stop])
         return bytes(buffer)
+
+    def _check_count(self, values):
+        if len(values) != self.size:
+            raise ValueError('%d values for a layout of %d (a sequence changed length?)'
+                             % (len(values), self.size))
 
     def values_of(self, message):
         """Return the flat values :meth:`pack` takes, read from ``message`` (of its shape)."""
@@ -244,8 +247,7 @@ class CdrLayout:
         The copy is as the middleware carries the template (``float`` fields rounded to single
         precision).
         """
-        if len(values) != self.size:
-            raise ValueError('%d values for a layout of %d' % (len(values), self.size))
+        self._check_count(values)
         # Through the middleware, not copy.deepcopy: a copy would keep objects the template
         # shares (the markers' one stamp), and values meant for one field would go into all.
         message = deserialize_message(serialize_message(self._template_message),
