@@ -61,6 +61,16 @@ def spin_until(executor, predicate, timeout_s, what='condition'):
         executor.spin_once(timeout_sec=0.01)
 
 
+def call(executor, node, service_type, name, request):
+    """Call service ``name`` from ``node`` and return the response, spinning all the while."""
+    client = node.create_client(service_type, name)
+    # Spinning, not Client.wait_for_service: the nodes go on meanwhile, as they do in use.
+    spin_until(executor, client.service_is_ready, DEADLINE_S, f'the service {name}')
+    future = client.call_async(request)
+    spin_until(executor, future.done, DEADLINE_S, f'{name} answer')
+    return future.result()
+
+
 def spin_for(executor, seconds):
     """Spin for ``seconds`` of wall time."""
     deadline = time.monotonic() + seconds

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (Collector, DEADLINE_S, ros_context, spin_for, spin_until, stamp_ns,
-                         status_values, statuses)
+from ros_harness import (call, Collector, DEADLINE_S, ros_context, spin_for, spin_until,
+                         stamp_ns, status_values, statuses)
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
@@ -145,14 +145,6 @@ def test_inertial_torque_acts_as_its_body_frame_rotation():
                    DEADLINE_S, 'spin')
     w = vector(got.messages['attitude/body_rates'][-1])
     assert w[1] < 0 and abs(w[0]) < 1e-12 * abs(w[1]) and abs(w[2]) < 1e-12 * abs(w[1])
-
-
-def call(executor, node, service_type, name, request):
-    client = node.create_client(service_type, name)
-    assert client.wait_for_service(timeout_sec=DEADLINE_S), name
-    future = client.call_async(request)
-    spin_until(executor, future.done, 10, name)
-    return future.result()
 
 
 def test_a_step_whose_sample_cannot_be_integrated_answers_false_and_so_do_later_ones():

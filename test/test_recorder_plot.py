@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
-from ros_harness import (Collector, DEADLINE_S, RELIABLE, ros_context, spin_for, spin_until,
-                         start_executable, statuses, stop)
+from ros_harness import (call, Collector, DEADLINE_S, RELIABLE, ros_context, spin_for,
+                         spin_until, start_executable, statuses, stop)
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
@@ -51,14 +51,6 @@ def read_bag(path):
 def stamp_of(message):
     stamp = message.clock if hasattr(message, 'clock') else message.header.stamp
     return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
-def call(executor, node, service_type, name, request):
-    client = node.create_client(service_type, name)
-    spin_until(executor, client.service_is_ready, 10, name)
-    future = client.call_async(request)
-    spin_until(executor, future.done, DEADLINE_S, f'{name} answer')
-    return future.result()
 
 
 @pytest.fixture(scope='module')
