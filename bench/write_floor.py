@@ -19,7 +19,7 @@ import json
 import time
 
 from attitude_sim.nodes.messages import message_class
-from attitude_sim.nodes.outbox import Outbox
+from attitude_sim.nodes.outbox import bytes_writer, Outbox
 from attitude_sim.nodes.plant_outputs import CLOCK_QOS, STATE_QOS, table_publisher
 from attitude_sim.nodes.plant_topics import row_of
 import rclpy
@@ -39,25 +39,27 @@ def main(argv=None):
     rclpy.init()
     node = rclpy.create_node('write_floor')
     outbox = Outbox()
-    writes = []  # (every, publisher, bytes)
+    writes = []  # (every, write, bytes), written as the plant writes
+    publishers = []
     for topic, every in args.topics:
         row = row_of(topic)
         message = message_class(row.type_name)()
         if hasattr(message, 'header'):
             message.header.frame_id = row.frame  # the kind's name, about a default id's length
         publisher = table_publisher(node, row, CLOCK_QOS if topic == '/clock' else STATE_QOS)
-        writes.append((every, publisher, serialize_message(message)))
+        publishers.append(publisher)
+        writes.append((every, bytes_writer(publisher), serialize_message(message)))
     deadline = time.monotonic() + 30.0
-    while any(p.get_subscription_count() == 0 for _, p, _ in writes):
+    while any(p.get_subscription_count() == 0 for p in publishers):
         if time.monotonic() > deadline:
             raise SystemExit('write_floor: no subscriber on every topic within 30 s')
         time.sleep(0.05)
     time.sleep(0.5)  # the probe's readers matched too, not only this side's count
     start = time.perf_counter()
     for sample in range(args.samples):
-        for every, publisher, data in writes:
+        for every, write, data in writes:
             if sample % every == 0:
-                outbox.put(publisher.publish, data)
+                outbox.put(write, data)
     outbox.flush()
     wall_s = time.perf_counter() - start
     print(json.dumps({'wall_s_per_sample': wall_s / args.samples}), flush=True)

@@ -11,6 +11,7 @@ wheels).
 
 import math
 import random
+import types
 
 from attitude_sim.core.dynamics import Inertia
 from attitude_sim.core.scene import BodyPose
@@ -217,12 +218,16 @@ def test_the_scene_markers_read_back_through_a_sequence_of_messages(arrow_sets):
 
 
 class RecordingPublisher:
+    """Bytes through its handle's raw write (as rclpy's), message objects through ``publish``."""
+
     topic_name = 'recorded'
 
     def __init__(self):
         self.published = []
+        self.handle = types.SimpleNamespace(publish_raw=self.published.append)
 
     def publish(self, message):
+        assert not isinstance(message, bytes), 'bytes written through Publisher.publish'
         self.published.append(message)
 
 

@@ -3,11 +3,13 @@
 """An output nobody subscribes to is neither filled nor written; a subscriber gets it whole."""
 
 from attitude_sim.nodes.attitude_node import AttitudeNode
-from attitude_sim.nodes.outbox import Outbox
+from attitude_sim.nodes.outbox import bytes_writer, Outbox
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 import rclpy
 from rclpy.parameter import Parameter
+from rclpy.publisher import Publisher
+from rclpy.serialization import serialize_message
 from ros_harness import Collector, DEADLINE_S, RELIABLE, ros_context, spin_until, stamp_ns
 from std_srvs.srv import SetBool
 from test_cdr import full_plant_parameters, packed_topic, record_packing
@@ -84,7 +86,8 @@ def test_each_topic_of_a_full_plant_is_written_exactly_while_it_has_a_subscriber
     put = Outbox.put
 
     def recording(outbox, publish, data):
-        written.add(getattr(publish, '__self__', None))  # the Publisher (None: a step answer)
+        # The Publisher or its handle (bytes_writer); None: a step answer.
+        written.add(getattr(publish, '__self__', None))
         put(outbox, publish, data)
 
     monkeypatch.setattr(Outbox, 'put', recording)
@@ -116,7 +119,7 @@ def test_each_topic_of_a_full_plant_is_written_exactly_while_it_has_a_subscriber
             run_for(1.0)  # a burst under way when the set changed may still use the last
             written.clear()
             run_for(1.0)  # every topic has an output within a second (markers 5 Hz, ...)
-            assert {p.topic_name for p in written if p in publishers} == \
+            assert {p.topic_name for p in publishers if p in written or p.handle in written} == \
                 {p.topic_name for p in chosen}, f'subscriber set {bit}'
             for subscription in subscriptions:
                 probe.destroy_subscription(subscription)
@@ -147,3 +150,39 @@ def test_a_burst_of_samples_is_written_in_order_with_each_samples_own_stamps():
     assert [stamp_ns(a.markers[-1]) for a in arrays[:3]] == [0, 200_000_000, 400_000_000]
     stamps = [stamp_ns(m) for m in got.messages[f'{NAMESPACE}/attitude/body_rates']]
     assert stamps and all(a < b for a, b in zip(stamps, stamps[1:]))  # in sample order
+
+
+def test_bytes_writer_delivers_the_bytes_without_the_publishers_per_call_path(monkeypatch):
+    """A message's CDR bytes arrive as that message, with ``Publisher.publish`` out of use."""
+    sent = Vector3Stamped()
+    sent.header.frame_id = 'body'
+    sent.header.stamp.sec, sent.header.stamp.nanosec = 12, 345
+    sent.vector.x, sent.vector.y, sent.vector.z = 0.25, -1.5, 3.0
+    with ros_context() as (context, executor):
+        node = rclpy.create_node('writer', context=context)
+        executor.add_node(node)
+        publisher = node.create_publisher(Vector3Stamped, f'{NAMESPACE}/written', RELIABLE)
+        got = Collector(node, {f'{NAMESPACE}/written': Vector3Stamped})
+        spin_until(executor, lambda: publisher.get_subscription_count() > 0, DEADLINE_S,
+                   'the subscriber matched')
+        monkeypatch.setattr(Publisher, 'publish', fail_publish)
+        bytes_writer(publisher)(serialize_message(sent))
+        spin_until(executor, lambda: got.messages[f'{NAMESPACE}/written'], DEADLINE_S,
+                   'the message written as bytes')
+    assert got.messages[f'{NAMESPACE}/written'] == [sent]
+
+
+def fail_publish(*_):
+    raise AssertionError('Publisher.publish called')
+
+
+def test_bytes_writer_is_the_publishers_publish_when_its_handle_has_no_raw_write():
+    class OlderPublisher:
+        handle = object()
+
+        def publish(self, data):
+            self.published = data
+
+    publisher = OlderPublisher()
+    bytes_writer(publisher)(b'\x00\x01\x00\x00')
+    assert publisher.published == b'\x00\x01\x00\x00'

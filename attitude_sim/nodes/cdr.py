@@ -34,6 +34,7 @@ import re
 import struct
 import sys
 
+from attitude_sim.nodes.outbox import bytes_writer
 from rclpy.serialization import deserialize_message, serialize_message
 
 #: CDR little-endian encapsulation (representation identifier CDR_LE, no options).
@@ -342,7 +343,7 @@ def output_sender(publisher, message, changing, outbox, log=None):
 
     """
     layout, packs = _checked_layout(publisher, message, changing, log)
-    put, publish = outbox.put, publisher.publish
+    put, publish = outbox.put, _writer(publisher, packs)
     convert = layout.pack if packs else layout.message_from
     return lambda values: put(publish, convert(values))
 
@@ -355,9 +356,14 @@ def message_sender(publisher, message, changing, outbox, log=None):
     shape), or queues a copy of it when the layout does not check out.
     """
     layout, packs = _checked_layout(publisher, message, changing, log)
-    put, publish = outbox.put, publisher.publish
+    put, publish = outbox.put, _writer(publisher, packs)
     convert = layout.serialize if packs else copy.deepcopy
     return lambda filled: put(publish, convert(filled))
+
+
+def _writer(publisher, packs):
+    """Return what writes the sender's data: bytes (``packs``) or message objects."""
+    return bytes_writer(publisher) if packs else publisher.publish
 
 
 def _checked_layout(publisher, message, changing, log):

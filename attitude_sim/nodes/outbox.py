@@ -21,6 +21,11 @@ another process costs 30-100 µs when it comes alone, and about 10 µs in a run 
 writes is kept, and what must follow a write (a ``~/step`` answer) is queued behind it; only
 their wall times move, to the end of the burst. The burst's budget counts the queued writes at
 their measured cost (:meth:`Outbox.pending_s`), so integration and writing stay within it.
+
+How. rclpy's ``Publisher.publish`` checks its argument's type and guards the publisher's handle
+on every call: 1.5 of its 3.2 µs for serialised bytes, with no subscriber. The node writes
+only bytes packed for each publisher's own type, from one thread, and destroys its publishers
+only when it ends, so :func:`bytes_writer` hands the bytes to the handle's own raw write.
 """
 
 
@@ -32,6 +37,16 @@ WEIGHT = 0.2
 # gains little more per write, and a run of hundreds of writes overruns a slow subscriber's
 # shared-memory queue and loses samples a keep-last 10 writer no longer holds to send again.
 MAX_QUEUED = 64
+
+
+def bytes_writer(publisher):
+    """
+    Return ``write(data)``: ``publisher``'s write of serialised bytes, without the per-call checks.
+
+    ``data`` must be the CDR bytes of a message of the publisher's type. An rclpy whose handle
+    has no raw write gets ``publisher.publish``, which takes bytes too.
+    """
+    return getattr(publisher.handle, 'publish_raw', publisher.publish)
 
 
 class Listened:
