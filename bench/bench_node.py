@@ -210,10 +210,10 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
     try:
         probe.wait_for_samples()
         _, first_wall, first_stamp, _ = probe.rates[-1]
-        first_cpu = cpu_seconds(node.pid)
+        first_cpu, first_probe_cpu = cpu_seconds(node.pid), time.process_time()
         probe.spin(seconds)
         _, last_wall, last_stamp, _ = probe.rates[-1]
-        last_cpu = cpu_seconds(node.pid)
+        last_cpu, last_probe_cpu = cpu_seconds(node.pid), time.process_time()
         stamps = [s for _, _, s, _ in probe.rates]
         # The statuses of whole seconds within the run (each covers the second before it).
         shares = [(simulating, writing) for wall, simulating, writing in probe.shares
@@ -223,12 +223,14 @@ def as_fast_as_possible(context, seconds, outputs=OUTPUT_NAMES, spacecraft=False
         node.wait(10)
         probe.node.destroy_node()
     gaps = int(np.count_nonzero(np.diff(stamps) != 10_000_000))
-    simulated_s = (last_stamp - first_stamp) * 1e-9
+    simulated_s, wall_s = (last_stamp - first_stamp) * 1e-9, (last_wall - first_wall) * 1e-9
     # Per CPU second of the node: what it reaches with a core of its own (a loaded machine
     # takes the wall-clock figure down with it, much less this one).
-    result = {'rtf': simulated_s / ((last_wall - first_wall) * 1e-9),
+    result = {'rtf': simulated_s / wall_s,
               'rtf_cpu': simulated_s / max(last_cpu - first_cpu, 1e-9), 'gaps': gaps,
-              'samples': len(stamps)}
+              'samples': len(stamps), 'node_cores': (last_cpu - first_cpu) / wall_s,
+              # This process: the probe with its middleware's threads.
+              'probe_cores': (last_probe_cpu - first_probe_cpu) / wall_s}
     if every_topic:  # nan when the run held no whole second
         result['simulating'], result['writing'] = np.mean(shares, axis=0) if shares else (
             np.nan, np.nan)
@@ -433,6 +435,10 @@ def main(argv=None):
         ['  per CPU second of the node: every output (two runs) / state outputs only',
          f'{every["rtf_cpu"]:.0f}, {every_again["rtf_cpu"]:.0f} / {state["rtf_cpu"]:.0f}', '-',
          '-'],
+        ['  cores busy during them, the node + the probe (the machine has 2): every output '
+         '(two runs) / state outputs', ' / '.join(
+             f'{run["node_cores"]:.2f} + {run["probe_cores"]:.2f}'
+             for run in (every, every_again, state)), '-', '-'],
         ['  load average (1 min) of the machine during these runs', f'{load:.2f}', '-', '-'],
         # A Python subscriber cannot take ~35k messages/s: gaps here measure the probe.
         ['  samples received by the Python probe / gaps in them (every output, first run)',
