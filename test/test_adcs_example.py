@@ -34,6 +34,9 @@ def test_the_readme_b_dot_example_slows_the_tumble():
                              '-p', 'sim_time_limit:=150.0', '-p', 'lockstep_timeout:=0.0')
     controller = start_executable('bdot_controller', '-r', f'__ns:={ns}', *README_CONTROLLER)
     rates, commands = f'{ns}/attitude/body_rates', f'{ns}/magnetorquers/command'
+    # The probe's readers matched; the plant's side of those matches may complete a moment
+    # later, unobservable from here, and the plant writes a topic only once it sees a subscriber:
+    # without a margin the probe may miss the sample at t = 0 (seen once under two suites).
     got = run_installed_loop(
         (plant, controller), ns, {rates: Vector3Stamped, commands: Vector3Stamped},
         lambda probe: probe.count_subscribers(f'{ns}/environment/magnetic_field') >= 1 and
@@ -42,7 +45,7 @@ def test_the_readme_b_dot_example_slows_the_tumble():
         # more than the outputs' keep-last 10 behind (a loaded machine) misses samples, so a
         # count of all 1501 could never be reached.
         lambda got: got.count(rates) and stamp_ns(got.messages[rates][-1]) >= limit_ns,
-        'the sample at sim_time_limit (150 s)')
+        'the sample at sim_time_limit (150 s)', margin_s=1.0)
     first, last = got.messages[rates][0], got.messages[rates][-1]
     assert (stamp_ns(first), stamp_ns(last)) == (0, limit_ns)
     speeds = [math.hypot(m.vector.x, m.vector.y, m.vector.z) for m in got.messages[rates]]
