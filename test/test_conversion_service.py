@@ -102,6 +102,17 @@ def test_each_request_kind_returns_the_conversion_scipy_gives(sequence, degrees)
         client.destroy()
 
 
+# The replies each output carries for one request_each_kind.
+EACH_KIND = {'euler_out': 2, 'axis_angle_out': 1, 'quaternion_out': 1, 'euler_rates_out': 1}
+
+
+def request_each_kind(client, frame_id):
+    """One request of each kind from ``client``, all with ``frame_id``: replies on every output."""
+    client.convert_quaternion((0, 0, 0, 1), TIMEOUT_S, frame_id=frame_id)
+    client.convert_euler((0, 0, 0), '321', TIMEOUT_S, frame_id=frame_id)
+    client.convert_imu(imu_message((0, 0, 0, 1), (0.1, 0, 0), frame_id), TIMEOUT_S)
+
+
 def observer(context, name):
     """Return a node collecting every output of the converter ``name``, and its collector."""
     node = rclpy.create_node('observer', context=context)
@@ -143,6 +154,12 @@ def test_concurrent_callers_each_get_exactly_their_replies():
         executor.add_node(node)
         spin_until(executor, lambda: all(s.get_publisher_count() > 0 for s in node.subscriptions),
                    TIMEOUT_S, 'the observer matched')
+        # That is the observer's side of the matches; the converter's side may complete a
+        # moment later, and until it does the observer misses replies (seen once under two
+        # suites). A reply of each kind received shows it complete on every output.
+        with ConversionClient(node, name) as first:
+            request_each_kind(first, 'first')
+        observed(executor, got, name, 'first')
         threads = [threading.Thread(target=caller, args=(i, name)) for i in range(2)]
         for thread in threads:
             thread.start()
@@ -151,13 +168,8 @@ def test_concurrent_callers_each_get_exactly_their_replies():
         # One more request of each kind, and their replies: on each topic everything the
         # converter published before them has arrived, so the counts below are final.
         with ConversionClient(node, name) as last:
-            last.convert_quaternion((0, 0, 0, 1), TIMEOUT_S, frame_id='last')
-            last.convert_euler((0, 0, 0), '321', TIMEOUT_S, frame_id='last')
-            last.convert_imu(imu_message((0, 0, 0, 1), (0.1, 0, 0), 'last'), TIMEOUT_S)
-        lasts = {'euler_out': 2, 'axis_angle_out': 1, 'quaternion_out': 1, 'euler_rates_out': 1}
-        spin_until(executor, lambda: all(
-            sum(m.header.frame_id == 'last' for m in got.messages[f'{name}/{topic}']) == n
-            for topic, n in lasts.items()), TIMEOUT_S, 'the last replies')
+            request_each_kind(last, 'last')
+        observed(executor, got, name, 'last')
     assert not errors, errors
     for k, rotation in enumerate(rotations):
         if k < count:
@@ -181,10 +193,19 @@ def test_concurrent_callers_each_get_exactly_their_replies():
     half = count // 2
     assert STAMP_VALUES == 2**31 * 10**9
     ready = ['ready0', 'ready1']
-    assert frames('euler_out') == ['caller0'] * count + ['caller1'] * half + ['last'] * 2 + ready
-    assert frames('axis_angle_out') == ['caller0'] * count + ['last'] + ready
-    assert frames('quaternion_out') == ['caller1'] * half + ['last']
-    assert frames('euler_rates_out') == ['caller1'] * half + ['last']
+    ends = {topic: ['first'] * n + ['last'] * n for topic, n in EACH_KIND.items()}
+    assert frames('euler_out') == ['caller0'] * count + ['caller1'] * half + ends['euler_out'] + \
+        ready
+    assert frames('axis_angle_out') == ['caller0'] * count + ends['axis_angle_out'] + ready
+    assert frames('quaternion_out') == ['caller1'] * half + ends['quaternion_out']
+    assert frames('euler_rates_out') == ['caller1'] * half + ends['euler_rates_out']
+
+
+def observed(executor, got, name, frame_id):
+    """Spin until ``got`` holds the replies of ``request_each_kind(client, frame_id)``."""
+    spin_until(executor, lambda: all(
+        sum(m.header.frame_id == frame_id for m in got.messages[f'{name}/{topic}']) == n
+        for topic, n in EACH_KIND.items()), TIMEOUT_S, f'the {frame_id!r} replies')
 
 
 CALLER_PROGRAM = """
