@@ -177,6 +177,17 @@ def test_euler_angles_are_named_in_digit_order():
     assert tuple(euler) == pytest.approx(angles, abs=1e-15)
 
 
+def test_a_sample_at_pitch_90_degrees_is_flagged_with_the_whole_turn_in_yaw():
+    # Hand-worked: yaw 0.3 then pitch +90 deg; at gimbal lock roll is 0 and yaw carries the
+    # rotation about the (now common) axis. Away from it, no flag.
+    q = tuple(float(v) for v in euler_to_quaternion((0.3, math.pi / 2, 0.0), '321'))
+    locked = make_simulator(initial_quaternion=q).advance(0)[0]
+    assert locked.gimbal_lock is True
+    assert tuple(locked.euler) == pytest.approx((0.3, math.pi / 2, 0.0), abs=1e-12)
+    free = make_simulator(initial_quaternion=(0.1, 0.2, 0.3, math.sqrt(0.86))).advance(0)[0]
+    assert free.gimbal_lock is False
+
+
 # -- halting instead of raising, the accuracy warning, the start-up check -----------------------
 
 DEFAULT_PLANT = (0.185, 0.144, 0.061)

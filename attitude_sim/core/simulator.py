@@ -44,11 +44,13 @@ from typing import NamedTuple
 
 from attitude_sim.core.dynamics import InertiaError, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
-from attitude_sim.core.rotations import quaternion_to_euler
+from attitude_sim.core.rotations._dispatch import MATH
+from attitude_sim.core.rotations.euler import quaternion_euler_kernel, sequence_row
 from attitude_sim.core.spacecraft import Spacecraft
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
 _ZERO = (0.0, 0.0, 0.0)
+_SEQUENCE_321 = sequence_row('321')
 
 
 @dataclass(frozen=True)
@@ -606,7 +608,9 @@ class AttitudeSimulator:
         """Return the current state as a :class:`Sample` with its derived quantities."""
         state = self._state
         q = state[:4]
-        (yaw, pitch, roll), gimbal_lock = quaternion_to_euler(q, '321', return_singular=True)
+        # The kernel itself: the state's quaternion is finite and unit after every step, which
+        # the public function would check again (a third of a sample's own cost).
+        yaw, pitch, roll, gimbal_lock = quaternion_euler_kernel(MATH, _SEQUENCE_321, *q)
         extra = self._spacecraft.outputs(self._time_ns / NANOSECONDS_PER_SECOND, state,
                                          self._inputs)
         if self._spacecraft.has_magnetorquers:
@@ -615,8 +619,8 @@ class AttitudeSimulator:
             time_ns=self._time_ns,
             quaternion=q,
             body_rates=state[4:7],
-            euler=Euler321(float(yaw), float(pitch), float(roll)),
-            gimbal_lock=bool(gimbal_lock),
+            euler=Euler321(yaw, pitch, roll),
+            gimbal_lock=gimbal_lock,
             angular_momentum=self._model.angular_momentum_inertial(state),
             kinetic_energy=self._model.kinetic_energy(state),
             quaternion_norm_error=self._last_stepper.norm_error,
