@@ -188,6 +188,11 @@ def test_a_sample_at_pitch_90_degrees_is_flagged_with_the_whole_turn_in_yaw():
     assert free.gimbal_lock is False
 
 
+def test_a_zero_initial_quaternion_is_refused_at_construction():
+    with pytest.raises(ValueError, match='initial_quaternion has zero norm'):
+        make_simulator(initial_quaternion=(0.0, 0.0, 0.0, 0.0))
+
+
 # -- halting instead of raising, the accuracy warning, the start-up check -----------------------
 
 DEFAULT_PLANT = (0.185, 0.144, 0.061)

@@ -46,6 +46,7 @@ from attitude_sim.core.dynamics import InertiaError, Inputs
 from attitude_sim.core.integrators import INTEGRATORS, make_stepper
 from attitude_sim.core.rotations._dispatch import MATH
 from attitude_sim.core.rotations.euler import quaternion_euler_kernel, sequence_row
+from attitude_sim.core.rotations.quaternion import checked_quaternions
 from attitude_sim.core.spacecraft import Spacecraft
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
@@ -310,6 +311,10 @@ class AttitudeSimulator:
         self._torque_timeout_ns = int(config.torque_timeout_ns)
         self._max_torque = float(config.max_torque)
         self._publish_rate = self._checked_rate(config.publish_rate)
+        initial = tuple(float(v) for v in config.initial_quaternion)
+        if all(map(math.isfinite, initial)):  # a non-finite one halts in reset(), as a step's
+            # Refused here, once: sample() reads the state's quaternion with the kernel itself.
+            checked_quaternions(initial, 'initial_quaternion')
         self.reset()
 
     # -- state -----------------------------------------------------------------------------
@@ -608,8 +613,9 @@ class AttitudeSimulator:
         """Return the current state as a :class:`Sample` with its derived quantities."""
         state = self._state
         q = state[:4]
-        # The kernel itself: the state's quaternion is finite and unit after every step, which
-        # the public function would check again (a third of a sample's own cost).
+        # The kernel itself: the state's quaternion is non-zero from the start (refused in
+        # __init__), finite (else halted: no sample) and unit after every step, which the
+        # public function would check again (a third of a sample's own cost).
         yaw, pitch, roll, gimbal_lock = quaternion_euler_kernel(MATH, _SEQUENCE_321, *q)
         extra = self._spacecraft.outputs(self._time_ns / NANOSECONDS_PER_SECOND, state,
                                          self._inputs)
